@@ -1,0 +1,5 @@
+import sys
+
+from predyn.cli import main
+
+sys.exit(main())

@@ -1,0 +1,51 @@
+"""Exceptions of predyn.
+
+Every error that a user can cause by input says, on one line, where (file, key) and what was
+expected; the command line turns :class:`InputError` into exit code 2 and
+:class:`SolverFailure` into exit code 1.
+"""
+
+from __future__ import annotations
+
+
+class PredynError(Exception):
+    """Base class of all predyn errors."""
+
+
+class InputError(PredynError):
+    """Bad input: a config file, a model file or an argument. Exit code 2 on the command line."""
+
+    def __init__(self, message: str, *, file: str | None = None, key: str | None = None):
+        self.file = file
+        self.key = key
+        self.detail = message
+        where = ": ".join(str(p) for p in (file, key) if p)
+        super().__init__(f"{where}: {message}" if where else message)
+
+
+class ConfigError(InputError):
+    """A config file is missing, unreadable, or does not match its schema."""
+
+
+class ModelError(InputError):
+    """A model (URDF) is missing, unreadable, or uses something predyn does not support."""
+
+
+class UnsupportedJointError(ModelError):
+    """A joint type that the symbolic dynamics does not implement."""
+
+
+class SolverFailure(PredynError):
+    """The NLP solver stopped without a solution (infeasible, iteration limit, ...).
+
+    ``reason`` is IPOPT's return status in words; the last iterate is kept by the caller.
+    """
+
+    def __init__(self, reason: str, *, status: str = "", path: str | None = None):
+        self.reason = reason
+        self.status = status
+        self.path = path
+        msg = f"solver failed: {reason}"
+        if path:
+            msg += f" (last iterate kept in {path})"
+        super().__init__(msg)
