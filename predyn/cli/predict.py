@@ -1,0 +1,51 @@
+"""``predyn predict CONFIG --out DIR``: one prediction from a task file."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from pathlib import Path
+
+#: task name -> module with ``run(cfg, out, log) -> Solution`` and ``report(solution) -> str``.
+RUNNERS = {"trajectory": "predyn.studies.trajectory", "walk": "predyn.studies.walk"}
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("predict", help="predict a motion from a YAML task file",
+                       description="Predict a motion from a task file (configs/*.yaml) and "
+                                   "write summary.json, trajectories and plots to DIR.")
+    p.add_argument("config", type=Path, help="task file (YAML)")
+    p.add_argument("--out", type=Path, default=None,
+                   help="output folder (default: out/<config name>)")
+    p.add_argument("--quiet", action="store_true", help="no solver progress lines")
+    p.set_defaults(func=_run)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from predyn.config import load_config
+
+    cfg = load_config(args.config)
+    out = args.out or Path("out") / args.config.stem
+    module = importlib.import_module(RUNNERS[cfg.task])
+    solution = module.run(cfg, out, log=None if args.quiet else sys.stdout)
+    report = getattr(module, "report", None)
+    line = report(solution) if report else default_report(solution)
+    print(line)
+    if not solution.converged:
+        reason = solution.summary.get("reason", solution.status)
+        print(f"predyn: solver failed: {reason}; last iterate kept in {out} "
+              "(marked converged: false)", file=sys.stderr)
+        return 1
+    return 0
+
+
+def default_report(solution) -> str:
+    s = solution.summary
+    parts = [("converged" if solution.converged else "NOT converged") + f" ({solution.status})",
+             f"{solution.iterations} iterations", f"{solution.solve_time_s:.2f} s solve",
+             f"objective {solution.objective:.6g}", f"T = {solution.final_time:.4g} s"]
+    for key, label in (("eps", "eps"), ("angle_error", "angle"), ("torque_error", "torque")):
+        if key in s:
+            parts.append(f"{label} error {100 * s[key]:.2f} %")
+    return "; ".join(parts)

@@ -1,0 +1,3 @@
+"""Imports every schema module so that each registers its ``task`` name."""
+
+import predyn.config.trajectory  # noqa: F401

@@ -1,0 +1,183 @@
+"""A predicted motion: trajectories at the collocation points, and what is known about them.
+
+A :class:`Solution` knows nothing of the solver that made it: it is arrays plus metadata, writes
+itself to a folder (``solution.npz``, ``summary.json``, ``trajectories.csv``) and reads itself
+back, and evaluates the collocation interpolant between its points.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from predyn.atomic import atomic_write, atomic_write_text
+from predyn.errors import InputError
+from predyn.transcription.hermite_simpson import interpolate, interpolate_quadratic
+
+SOLUTION_FILE = "solution.npz"
+SUMMARY_FILE = "summary.json"
+TRAJECTORIES_FILE = "trajectories.csv"
+
+
+@dataclass
+class Solution:
+    """Trajectories at the 2N+1 collocation points of [0, T] (SI units, radians).
+
+    Attributes:
+        t: (M,) times (s).
+        q, v, a: (nq, M), (nv, M), (nv, M) generalized positions, velocities, accelerations.
+        tau: (n_tau, M) joint torques of the actuated DOF (N m or N).
+        dof_names: one name per velocity DOF; tau_names: names of the actuated DOF.
+        controls: unknowns of force elements, name -> (n, M) (e.g. contact forces, N).
+        model_path: the URDF the motion belongs to (for playback), or None.
+        converged: whether the solver reported success.
+        status: the solver's status in its own words.
+        objective: the performance measure's value (physical units of the measure).
+        iterations, solve_time_s: solver effort.
+        summary: further figures for ``summary.json`` (studies add theirs).
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    tau: np.ndarray
+    dof_names: list[str]
+    tau_names: list[str]
+    controls: dict[str, np.ndarray] = field(default_factory=dict)
+    model_path: str | None = None
+    root: str = "fixed"
+    converged: bool = False
+    status: str = ""
+    objective: float = float("nan")
+    iterations: int = 0
+    solve_time_s: float = 0.0
+    summary: dict[str, object] = field(default_factory=dict)
+
+    @property
+    def final_time(self) -> float:
+        return float(self.t[-1])
+
+    @property
+    def actuated(self) -> np.ndarray:
+        return np.array([self.dof_names.index(n) for n in self.tau_names], dtype=int)
+
+    def tau_full(self) -> np.ndarray:
+        """(nv, M) generalized forces with zeros at unactuated DOF."""
+        full = np.zeros((len(self.dof_names), self.t.size))
+        full[self.actuated] = self.tau
+        return full
+
+    def sample(self, times: np.ndarray) -> dict[str, np.ndarray]:
+        """q, v (cubic) and a, tau, controls (quadratic) interpolated at ``times`` (s).
+
+        The same interpolants as the transcription's, so this is the motion between points
+        exactly as the optimization saw it. Also usable as an initial guess of another solve.
+        """
+        times = np.asarray(times, dtype=float)
+        if self.t.size < 3:
+            raise ValueError("a solution needs at least one interval (3 points) to sample")
+        tt = self.t
+        out = {
+            "q": interpolate(times, tt, self.q, self.v),
+            "v": interpolate(times, tt, self.v, self.a),
+            "a": interpolate_quadratic(times, tt, self.a),
+            "tau": interpolate_quadratic(times, tt, self.tau),
+        }
+        for name, u in self.controls.items():
+            out[name] = interpolate_quadratic(times, tt, u)
+        return out
+
+    def resampled_guess(self, final_time: float):
+        """A guess provider for another horizon: the motion stretched in time to ``final_time``.
+
+        Velocities scale by T/T', accelerations by (T/T')^2; torques keep their values.
+        """
+        ratio = self.final_time / final_time
+
+        def provider(times: np.ndarray) -> dict[str, np.ndarray]:
+            s = self.sample(np.asarray(times) * ratio)
+            s["v"] = s["v"] * ratio
+            s["a"] = s["a"] * ratio**2
+            return s
+
+        return provider
+
+    # -- files --------------------------------------------------------------------------------
+    def metadata(self) -> dict[str, object]:
+        return {"dof_names": self.dof_names, "tau_names": self.tau_names,
+                "model_path": self.model_path, "root": self.root,
+                "converged": self.converged, "status": self.status,
+                "objective": self.objective, "iterations": self.iterations,
+                "solve_time_s": self.solve_time_s, "final_time": self.final_time,
+                "controls": sorted(self.controls), "summary": self.summary}
+
+    def save(self, folder: str | Path) -> Path:
+        """Write ``solution.npz``, ``summary.json`` and ``trajectories.csv`` into ``folder``."""
+        folder = Path(folder)
+        folder.mkdir(parents=True, exist_ok=True)
+        arrays = {"t": self.t, "q": self.q, "v": self.v, "a": self.a, "tau": self.tau}
+        arrays.update({f"control__{k}": v for k, v in self.controls.items()})
+        meta = json.dumps(self.metadata(), default=_json_default)
+
+        def write_npz(fh):
+            np.savez(fh, metadata=np.array(meta), **arrays)
+
+        atomic_write(folder / SOLUTION_FILE, write_npz, mode="wb")
+        summary = {"converged": self.converged, "status": self.status,
+                   "objective": self.objective, "iterations": self.iterations,
+                   "solve_time_s": self.solve_time_s, "final_time": self.final_time,
+                   **self.summary}
+        atomic_write_text(folder / SUMMARY_FILE,
+                          json.dumps(summary, indent=2, default=_json_default) + "\n")
+        atomic_write_text(folder / TRAJECTORIES_FILE, self.trajectory_csv())
+        return folder
+
+    def trajectory_csv(self) -> str:
+        buf = io.StringIO()
+        w = csv.writer(buf)
+        header = ["time_s"]
+        header += [f"q_{n}" for n in self.dof_names]
+        header += [f"v_{n}" for n in self.dof_names]
+        header += [f"a_{n}" for n in self.dof_names]
+        header += [f"tau_{n}" for n in self.tau_names]
+        w.writerow(header)
+        data = np.vstack([self.t[None, :], self.q, self.v, self.a, self.tau])
+        for row in data.T:
+            w.writerow([f"{x:.10g}" for x in row])
+        return buf.getvalue()
+
+    @classmethod
+    def load(cls, folder: str | Path) -> Solution:
+        """Read a folder written by :meth:`save`; a folder without one is an InputError."""
+        folder = Path(folder)
+        path = folder / SOLUTION_FILE
+        if not path.is_file():
+            raise InputError(f"not a predyn output folder (no {SOLUTION_FILE})", file=str(folder))
+        with np.load(path, allow_pickle=False) as data:
+            meta = json.loads(str(data["metadata"]))
+            controls = {k: np.array(data[f"control__{k}"]) for k in meta.get("controls", [])}
+            return cls(t=np.array(data["t"]), q=np.array(data["q"]), v=np.array(data["v"]),
+                       a=np.array(data["a"]), tau=np.array(data["tau"]),
+                       dof_names=list(meta["dof_names"]), tau_names=list(meta["tau_names"]),
+                       controls=controls, model_path=meta.get("model_path"),
+                       root=meta.get("root", "fixed"), converged=bool(meta["converged"]),
+                       status=meta["status"], objective=float(meta["objective"]),
+                       iterations=int(meta["iterations"]),
+                       solve_time_s=float(meta["solve_time_s"]),
+                       summary=dict(meta.get("summary", {})))
+
+
+def _json_default(obj: object) -> object:
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, Path):
+        return str(obj)
+    raise TypeError(f"cannot write {type(obj).__name__} to JSON")

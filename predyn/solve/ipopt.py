@@ -1,0 +1,147 @@
+"""IPOPT through CasADi: solve an :class:`~predyn.transcription.NLP`, show progress, keep the
+last iterate."""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass, field
+from typing import TextIO
+
+import casadi as ca
+import numpy as np
+
+from predyn.transcription.base import NLP
+
+#: IPOPT return statuses that count as a solution.
+SUCCESS = {"Solve_Succeeded", "Solved_To_Acceptable_Level"}
+
+#: IPOPT statuses in words, for error messages.
+REASONS = {
+    "Infeasible_Problem_Detected": "the constraints are infeasible (IPOPT detected a locally "
+                                   "infeasible point)",
+    "Maximum_Iterations_Exceeded": "iteration limit reached",
+    "Maximum_CpuTime_Exceeded": "time limit reached",
+    "Maximum_WallTime_Exceeded": "time limit reached",
+    "Restoration_Failed": "restoration phase failed (IPOPT could not reduce the infeasibility)",
+    "Error_In_Step_Computation": "error in step computation (singular or ill-conditioned KKT)",
+    "Search_Direction_Becomes_Too_Small": "search direction became too small",
+    "Diverging_Iterates": "iterates diverged",
+    "Invalid_Number_Detected": "NaN or Inf in a function or derivative",
+    "User_Requested_Stop": "stopped by request",
+    "Not_Enough_Degrees_Of_Freedom": "more equality constraints than unknowns",
+}
+
+
+@dataclass
+class SolverResult:
+    """What came out of one solve: scaled x, status in IPOPT's words, counts and times."""
+
+    x: np.ndarray
+    objective: float
+    status: str
+    success: bool
+    iterations: int
+    solve_time_s: float
+    constraint_violation: float
+    worst_constraints: list[tuple[str, float]] = field(default_factory=list)
+
+    @property
+    def reason(self) -> str:
+        return REASONS.get(self.status, self.status)
+
+
+class _Progress(ca.Callback):
+    """IPOPT iteration callback: prints progress and remembers the last iterate."""
+
+    def __init__(self, nlp: NLP, every: int, stream: TextIO | None):
+        ca.Callback.__init__(self)
+        self.nlp, self.every, self.stream = nlp, every, stream
+        self.nx, self.ng = nlp.x.shape[0], nlp.g.shape[0]
+        self.iteration = -1
+        self.last_x = np.asarray(nlp.x0, float).copy()
+        self.t0 = time.perf_counter()
+        self.construct("predyn_progress", {})
+
+    def get_n_in(self):
+        return ca.nlpsol_n_out()
+
+    def get_n_out(self):
+        return 1
+
+    def get_name_in(self, i):
+        return ca.nlpsol_out(i)
+
+    def get_name_out(self, i):
+        return "ret"
+
+    def get_sparsity_in(self, i):
+        n = ca.nlpsol_out(i)
+        if n == "f":
+            return ca.Sparsity.scalar()
+        if n in ("x", "lam_x"):
+            return ca.Sparsity.dense(self.nx)
+        if n in ("g", "lam_g"):
+            return ca.Sparsity.dense(self.ng)
+        return ca.Sparsity(0, 0)
+
+    def eval(self, arg):
+        self.iteration += 1
+        self.last_x = np.asarray(arg[0], float).reshape(-1).copy()
+        if self.stream is not None and self.every > 0 and self.iteration % self.every == 0:
+            f = float(arg[1])
+            viol = self.nlp.constraint_violation(np.asarray(arg[2]))
+            if self.iteration == 0:
+                print(f"{'iter':>6} {'objective':>14} {'constr. viol.':>14} {'elapsed':>9}",
+                      file=self.stream)
+            print(f"{self.iteration:6d} {f:14.6e} {viol:14.3e} "
+                  f"{time.perf_counter() - self.t0:8.2f}s", file=self.stream, flush=True)
+        return [0]
+
+
+@dataclass
+class IpoptSolver:
+    """IPOPT with exact derivatives from CasADi.
+
+    Args:
+        tolerance: IPOPT ``tol`` (scaled problem).
+        max_iterations: IPOPT ``max_iter``.
+        hessian: ``"exact"`` or ``"limited-memory"`` (L-BFGS).
+        progress_every: print a progress line every so many iterations (0: never).
+        expand: expand MX to SX before solving (faster for small problems); ``None``: when the
+            NLP allows it.
+        options: further IPOPT options (``{"mu_strategy": "adaptive"}``, ...).
+    """
+
+    tolerance: float = 1e-8
+    max_iterations: int = 3000
+    hessian: str = "exact"
+    progress_every: int = 0
+    expand: bool | None = None
+    options: dict[str, object] = field(default_factory=dict)
+    stream: TextIO | None = None
+
+    def solve(self, nlp: NLP) -> SolverResult:
+        stream = self.stream if self.stream is not None else sys.stdout
+        progress = _Progress(nlp, self.progress_every, stream if self.progress_every else None)
+        ipopt = {"tol": self.tolerance, "max_iter": self.max_iterations, "print_level": 0,
+                 "sb": "yes", "hessian_approximation": self.hessian,
+                 "acceptable_tol": max(self.tolerance * 100, 1e-6), "acceptable_iter": 15}
+        ipopt.update(self.options)
+        expand = nlp.expandable if self.expand is None else self.expand
+        opts = {"ipopt": ipopt, "print_time": False, "expand": expand,
+                "iteration_callback": progress}
+        solver = ca.nlpsol("predyn", "ipopt", {"x": nlp.x, "f": nlp.f, "g": nlp.g}, opts)
+        t0 = time.perf_counter()
+        sol = solver(x0=nlp.x0, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg)
+        elapsed = time.perf_counter() - t0
+        stats = solver.stats()
+        status = str(stats.get("return_status", "unknown"))
+        x = np.asarray(sol["x"], float).reshape(-1)
+        g = np.asarray(sol["g"], float).reshape(-1)
+        return SolverResult(
+            x=x, objective=float(sol["f"]), status=status,
+            success=bool(stats.get("success", False)) or status in SUCCESS,
+            iterations=int(stats.get("iter_count", progress.iteration)),
+            solve_time_s=elapsed, constraint_violation=nlp.constraint_violation(g),
+            worst_constraints=nlp.worst_constraints(g))

@@ -1,0 +1,135 @@
+"""A study holds a problem, a transcription and a solver, and turns them into a solution.
+
+Like OpenSim Moco's ``MocoStudy``: the user composes the problem; the study transcribes it,
+solves it (optionally feasibility first, optionally from several starts) and returns a
+:class:`~predyn.solution.Solution` that knows nothing of how it was made.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TextIO
+
+import numpy as np
+
+from predyn.errors import SolverFailure
+from predyn.solution import Solution
+from predyn.solve import IpoptSolver, SolverResult
+from predyn.task.guess import interpolated_guess, perturbed_guess
+from predyn.task.measures import Constant
+from predyn.task.problem import Problem
+from predyn.transcription import NLP, GuessProvider, HermiteSimpson, Transcription
+
+
+@dataclass
+class Study:
+    """Problem + transcription + solver.
+
+    Args:
+        problem: what to predict.
+        transcription: how to discretize it (Hermite-Simpson, 40 intervals by default).
+        solver: IPOPT settings.
+        feasibility_first: solve the constant-measure problem first (sec. 4.1) and start the
+            real one from its solution.
+        multistart: number of extra deterministic starts (see ``perturbed_guess``); the
+            converged solution with the lowest objective wins.
+        log: where progress lines go (stdout by default; None for silence).
+    """
+
+    problem: Problem
+    transcription: Transcription = field(default_factory=HermiteSimpson)
+    solver: IpoptSolver = field(default_factory=IpoptSolver)
+    feasibility_first: bool = False
+    multistart: int = 0
+    log: TextIO | None = field(default_factory=lambda: sys.stdout)
+
+    def solve(self, guess: GuessProvider | None = None,
+              keep_failed: str | Path | None = None, raise_on_failure: bool = False) -> Solution:
+        """Solve and return the solution (``converged`` tells whether IPOPT succeeded).
+
+        ``keep_failed``: a folder where a failed solve's last iterate is written.
+        ``raise_on_failure``: raise :class:`SolverFailure` (after keeping the iterate).
+        """
+        base = guess or interpolated_guess(self.problem)
+        starts = [base] + [perturbed_guess(self.problem, base, k)
+                           for k in range(1, self.multistart + 1)]
+        best: Solution | None = None
+        for k, start in enumerate(starts):
+            if self.feasibility_first:
+                feas = self._solve_once(dataclasses.replace(self.problem, measure=Constant()),
+                                        start, label=f"feasibility (start {k})")
+                if feas.converged:
+                    start = feas.resampled_guess(feas.final_time)
+            sol = self._solve_once(self.problem, start,
+                                   label=f"start {k}" if self.multistart else "")
+            sol.summary["start"] = k
+            if best is None or _better(sol, best):
+                best = sol
+        assert best is not None
+        if self.multistart:
+            best.summary["starts"] = len(starts)
+        if not best.converged:
+            where = None
+            if keep_failed is not None:
+                best.save(keep_failed)
+                where = str(keep_failed)
+            if raise_on_failure:
+                raise SolverFailure(best.summary.get("reason", best.status), status=best.status,
+                                    path=where)
+        return best
+
+    def _solve_once(self, problem: Problem, guess: GuessProvider, label: str) -> Solution:
+        t0 = time.perf_counter()
+        nlp = self.transcription.transcribe(problem, guess)
+        build_s = time.perf_counter() - t0
+        if self.log is not None and self.solver.progress_every:
+            print(f"[{label or 'solve'}] {problem.measure.name}: {nlp.info['n_variables']} "
+                  f"variables, {nlp.info['n_constraints']} constraints", file=self.log)
+        solver = dataclasses.replace(self.solver, stream=self.log) if self.log else self.solver
+        result = solver.solve(nlp)
+        return self._to_solution(problem, nlp, result, build_s)
+
+    def _to_solution(self, problem: Problem, nlp: NLP, result: SolverResult,
+                     build_s: float) -> Solution:
+        parts = nlp.unpack(result.x)
+        controls = {e.name: parts[e.name] for e in problem.forces}
+        # The objective in the measure's physical units (the NLP saw it divided by a nominal).
+        objective = float(result.objective) * float(nlp.info["objective_nominal"])
+        sk = problem.skeleton
+        summary = {
+            "measure": problem.measure.name,
+            "reason": result.reason,
+            "constraint_violation": result.constraint_violation,
+            "worst_constraints": result.worst_constraints,
+            "transcription_s": build_s,
+            "nodes": nlp.info.get("nodes"),
+            "dynamics_residual": _dynamics_residual(nlp, result.x),
+        }
+        return Solution(
+            t=parts["t"], q=parts["q"], v=parts["v"], a=parts["a"], tau=parts["tau"],
+            dof_names=list(sk.dof_names), tau_names=problem.tau_names, controls=controls,
+            model_path=str(sk.path) if sk.path else None, root=sk.root,
+            converged=result.success, status=result.status, objective=objective,
+            iterations=result.iterations, solve_time_s=result.solve_time_s, summary=summary)
+
+
+def _dynamics_residual(nlp: NLP, x: np.ndarray) -> float:
+    """Largest equation-of-motion residual over the points (N m), unscaled."""
+    scale = nlp.info.get("eom_scale_flat")
+    if scale is None:
+        return float("nan")
+    import casadi as ca
+
+    g = ca.Function("g", [nlp.x], [nlp.g])(x)
+    s = nlp.constraint_groups["dynamics"]
+    return float(np.max(np.abs(np.asarray(g).reshape(-1)[s] * scale)))
+
+
+def _better(a: Solution, b: Solution) -> bool:
+    if a.converged != b.converged:
+        return a.converged
+    return a.objective < b.objective

@@ -1,0 +1,48 @@
+"""Boundary conditions on the state at t = 0 or t = T (paper sec. 4, "time boundaries")."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Literal
+
+import numpy as np
+
+from predyn.task.constraints.base import Constraint, as_values
+
+if TYPE_CHECKING:
+    from predyn.transcription.base import SymbolicTrajectory
+
+
+class BoundaryCondition(Constraint):
+    """q(t_b) = q_b and/or qdot(t_b) = v_b at t_b = 0 (``at="start"``) or T (``at="end"``).
+
+    Values are in SI units (rad, m, rad/s, m/s); a NaN entry leaves that DOF free.
+    """
+
+    name = "boundary_condition"
+
+    def __init__(self, at: Literal["start", "end"], q: object = None, v: object = None):
+        if at not in ("start", "end"):
+            raise ValueError(f"boundary condition 'at' must be 'start' or 'end', got {at!r}")
+        self.at = at
+        self.q = None if q is None else np.asarray(q, dtype=float).reshape(-1)
+        self.v = None if v is None else np.asarray(v, dtype=float).reshape(-1)
+
+    def impose(self, traj: SymbolicTrajectory) -> None:
+        k = 0 if self.at == "start" else traj.n_points - 1
+        for label, values, expr, scale in (
+            ("q", self.q, traj.q[:, k], traj.q_scale),
+            ("v", self.v, traj.v[:, k], traj.v_scale),
+        ):
+            vals = as_values(values, traj.nv, f"boundary condition {label}")
+            if vals is None:
+                continue
+            idx = np.flatnonzero(~np.isnan(vals))
+            if idx.size:
+                traj.add_constraint(
+                    f"bc_{self.at}_{label}", (expr[idx.tolist()] - vals[idx]) / scale[idx],
+                    lower=0.0, upper=0.0)
+
+    def known_positions(self, final_time: float) -> list[tuple[float, np.ndarray]]:
+        if self.q is None:
+            return []
+        return [(0.0 if self.at == "start" else final_time, self.q)]

@@ -1,0 +1,45 @@
+"""State responses: the state known at an interior time t_j (paper sec. 4, eq. 22)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from predyn.task.constraints.base import Constraint, as_values
+
+if TYPE_CHECKING:
+    from predyn.transcription.base import SymbolicTrajectory
+
+
+class StateResponse(Constraint):
+    """q(t_j) = q_j and optionally qdot(t_j) = v_j at a time t_j in [0, T] (s).
+
+    t_j need not be a grid point: the transcription's interpolant is evaluated there, so the
+    constraint means the same on every mesh. NaN entries leave a DOF free.
+    """
+
+    name = "state_response"
+
+    def __init__(self, time: float, q: object = None, v: object = None):
+        self.time = float(time)
+        self.q = None if q is None else np.asarray(q, dtype=float).reshape(-1)
+        self.v = None if v is None else np.asarray(v, dtype=float).reshape(-1)
+        if self.q is None and self.v is None:
+            raise ValueError("a state response needs q or v")
+
+    def impose(self, traj: SymbolicTrajectory) -> None:
+        q_t, v_t = traj.state_at(self.time)
+        for label, values, expr, scale in (("q", self.q, q_t, traj.q_scale),
+                                           ("v", self.v, v_t, traj.v_scale)):
+            vals = as_values(values, traj.nv, f"state response {label}")
+            if vals is None:
+                continue
+            idx = np.flatnonzero(~np.isnan(vals))
+            if idx.size:
+                traj.add_constraint(
+                    f"state_response_{self.time:g}_{label}",
+                    (expr[idx.tolist()] - vals[idx]) / scale[idx], lower=0.0, upper=0.0)
+
+    def known_positions(self, final_time: float) -> list[tuple[float, np.ndarray]]:
+        return [] if self.q is None else [(self.time, self.q)]

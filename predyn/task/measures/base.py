@@ -1,0 +1,72 @@
+"""Performance measures J (paper sec. 3): what the predicted motion minimizes.
+
+A measure turns the symbolic trajectory of a transcription into a scalar expression. Measures
+compose: ``2.0 * TorqueSquare() + MinimumTime()`` is a :class:`WeightedSum`.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from typing import TYPE_CHECKING
+
+import casadi as ca
+
+if TYPE_CHECKING:
+    from predyn.transcription.base import SymbolicTrajectory
+
+
+class PerformanceMeasure(ABC):
+    """A scalar J(q, tau, t) to minimize, in the physical units of its docstring."""
+
+    #: Name used in configs, summaries and plots (``torque-square``, ``min-max``, ...).
+    name: str = "measure"
+
+    #: True when the measure needs the final time T as an unknown (minimum time).
+    needs_free_time: bool = False
+
+    @abstractmethod
+    def expression(self, traj: SymbolicTrajectory) -> ca.MX:
+        """The measure as a CasADi expression of the transcription's unknowns."""
+
+    def nominal(self, traj: SymbolicTrajectory) -> float:
+        """A typical magnitude of J, used to scale the objective to O(1) (eq. 13)."""
+        return 1.0
+
+    def __rmul__(self, weight: float) -> WeightedSum:
+        return WeightedSum([(float(weight), self)])
+
+    def __add__(self, other: PerformanceMeasure) -> WeightedSum:
+        return WeightedSum([(1.0, self)]) + other
+
+
+class WeightedSum(PerformanceMeasure):
+    """J = sum_i w_i J_i, w_i >= 0: several measures at once (multi-objective by weights)."""
+
+    name = "weighted-sum"
+
+    def __init__(self, terms: list[tuple[float, PerformanceMeasure]]):
+        for w, _ in terms:
+            if w < 0:
+                raise ValueError(f"measure weights must be >= 0, got {w}")
+        self.terms = list(terms)
+
+    @property
+    def needs_free_time(self) -> bool:  # type: ignore[override]
+        return any(m.needs_free_time for _, m in self.terms)
+
+    def expression(self, traj: SymbolicTrajectory) -> ca.MX:
+        # Each term is divided by its own nominal so that weights compare O(1) quantities.
+        return sum(w * m.expression(traj) / m.nominal(traj) for w, m in self.terms)
+
+    def nominal(self, traj: SymbolicTrajectory) -> float:
+        return 1.0
+
+    def __add__(self, other: PerformanceMeasure) -> WeightedSum:
+        extra = other.terms if isinstance(other, WeightedSum) else [(1.0, other)]
+        return WeightedSum(self.terms + extra)
+
+    def __rmul__(self, weight: float) -> WeightedSum:
+        return WeightedSum([(weight * w, m) for w, m in self.terms])
+
+    def describe(self) -> str:
+        return " + ".join(f"{w:g}*{m.name}" for w, m in self.terms)

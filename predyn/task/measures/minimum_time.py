@@ -1,0 +1,25 @@
+"""Minimum time, paper eq. 19."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import casadi as ca
+
+from predyn.task.measures.base import PerformanceMeasure
+
+if TYPE_CHECKING:
+    from predyn.transcription.base import SymbolicTrajectory
+
+
+class MinimumTime(PerformanceMeasure):
+    """J = T (s), the final time, which must then be free (``Horizon.free``)."""
+
+    name = "min-time"
+    needs_free_time = True
+
+    def expression(self, traj: SymbolicTrajectory) -> ca.MX:
+        return traj.final_time
+
+    def nominal(self, traj: SymbolicTrajectory) -> float:
+        return traj.final_time_guess

@@ -1,0 +1,318 @@
+r"""Hermite-Simpson collocation of the second-order equations of motion (separated form).
+
+The horizon [0, T] is cut into N equal intervals of length h = T/N (eq. 10). The unknowns are
+q, qdot = v, qddot = a, the joint torques tau and the force elements' unknowns u at the N+1
+nodes t_k and the N midpoints t_{k+1/2} (M = 2N+1 collocation points, eq. 11). The equations of
+motion hold as implicit (inverse) dynamics at every point,
+
+    f(q_j, v_j, a_j) - B tau_j - sum_e Q_e(q_j, u_j) = 0,        j = 0 .. 2N,
+
+and the state x = (q, v) with derivative xdot = (v, a) is tied together by the Simpson defect
+and the Hermite midpoint condition of every interval,
+
+    x_{k+1} = x_k + h/6 (xdot_k + 4 xdot_{k+1/2} + xdot_{k+1}),
+    x_{k+1/2} = (x_k + x_{k+1})/2 + h/8 (xdot_k - xdot_{k+1}).
+
+So q and v are piecewise cubic, a and tau piecewise quadratic (fourth-order accurate state,
+like Betts' Hermite-Simpson). Integrals use Simpson's rule with the same points. Every unknown
+is scaled by a factor from its initial guess and bounds, and every constraint by the magnitude
+of what it compares (eq. 13), so that IPOPT sees O(1) numbers.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from predyn.task.problem import Problem
+from predyn.transcription.base import NLP, GuessProvider, SymbolicTrajectory, Transcription
+
+
+def interpolate(t: np.ndarray, point_times: np.ndarray, x: np.ndarray,
+                xdot: np.ndarray) -> np.ndarray:
+    r"""The Hermite-Simpson cubic of x between collocation points, at times t.
+
+    ``x`` and ``xdot`` are (n, 2N+1) values at the points (nodes and midpoints). In interval k,
+    with s = t - t_k (Kelly 2017, eq. 4.10):
+    x(s) = x_k + xdot_k s + (-3 xdot_k + 4 xdot_m - xdot_{k+1}) s^2 / (2h)
+           + (2 xdot_k - 4 xdot_m + 2 xdot_{k+1}) s^3 / (3 h^2).
+    """
+    k, s, h = _locate(t, point_times)
+    x0, f0, fm, f1 = x[:, 2 * k], xdot[:, 2 * k], xdot[:, 2 * k + 1], xdot[:, 2 * k + 2]
+    return (x0 + f0 * s + (-3 * f0 + 4 * fm - f1) * s**2 / (2 * h)
+            + (2 * f0 - 4 * fm + 2 * f1) * s**3 / (3 * h**2))
+
+
+def interpolate_quadratic(t: np.ndarray, point_times: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """The quadratic through the node, midpoint and next node values (a, tau, u) at times t."""
+    k, s, h = _locate(t, point_times)
+    r = s / h
+    y0, ym, y1 = y[:, 2 * k], y[:, 2 * k + 1], y[:, 2 * k + 2]
+    return y0 * (1 - r) * (1 - 2 * r) + ym * 4 * r * (1 - r) + y1 * r * (2 * r - 1)
+
+
+def _locate(t: np.ndarray, point_times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    nodes = point_times[::2]
+    n = nodes.size - 1
+    k = np.clip(np.searchsorted(nodes, t, side="right") - 1, 0, n - 1)
+    h = nodes[k + 1] - nodes[k]
+    return k, t - nodes[k], h
+
+
+def _scale(guess: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """Per-row scale factors: the guess's magnitude, kept within [1e-3 B, B] of the bound B."""
+    s = np.max(np.abs(guess), axis=1) if guess.size else np.ones(lower.shape)
+    bound = np.maximum(np.abs(lower), np.abs(upper))
+    finite = np.isfinite(bound) & (bound > 0)
+    s = np.where(s > 1e-9, s, np.where(finite, np.minimum(1.0, bound), 1.0))
+    s = np.where(finite, np.clip(s, 1e-3 * bound, bound), s)
+    return s
+
+
+class _Builder(SymbolicTrajectory):
+    """The symbolic trajectory of one transcription, with its variable and constraint lists."""
+
+    def __init__(self, problem: Problem, nodes: int, guess: dict[str, np.ndarray],
+                 mesh: tuple[np.ndarray, np.ndarray]):
+        self.problem = problem
+        self.N = nodes
+        self.n_points = 2 * nodes + 1
+        self.nv = problem.nv
+        self.n_tau = len(problem.actuated)
+        # Point times are t_j = c_j + d_j T: linear in the final time (see HermiteSimpson.mesh).
+        self.mesh_c, self.mesh_d = mesh
+        self.guess = guess
+        self._vars: list[tuple[str, ca.MX, np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
+        self._cons: list[tuple[str, ca.MX, np.ndarray, np.ndarray]] = []
+        self.variables: dict[str, ca.MX] = {}
+
+        b = problem.bounds
+        M = self.n_points
+        self.q_scale = _scale(guess["q"], b.q_lower, b.q_upper)
+        self.v_scale = _scale(guess["v"], b.v_lower, b.v_upper)
+        self.a_scale = _scale(guess["a"], b.a_lower, b.a_upper)
+        self.tau_scale = _scale(guess["tau"], b.tau_lower, b.tau_upper)
+        self.tau_limits = problem.tau_limits
+        self.q = self._matrix("q", guess["q"], b.q_lower, b.q_upper, self.q_scale)
+        self.v = self._matrix("v", guess["v"], b.v_lower, b.v_upper, self.v_scale)
+        self.a = self._matrix("a", guess["a"], b.a_lower, b.a_upper, self.a_scale)
+        self.tau = self._matrix("tau", guess["tau"], b.tau_lower, b.tau_upper, self.tau_scale)
+        self.controls = {}
+        for element in problem.forces:
+            lo, hi = element.control_bounds()
+            g = guess.get(element.name, np.zeros((element.n_controls, M)))
+            self.controls[element.name] = self._matrix(element.name, g, lo, hi,
+                                                       element.control_scale())
+        hz = problem.horizon
+        self.final_time_guess = hz.guess
+        if hz.is_free:
+            self.final_time = self.add_variable("final_time", 1, lower=hz.lower,
+                                                upper=hz.upper, guess=hz.guess, scale=hz.guess)
+        else:
+            self.final_time = hz.guess
+
+    # -- variables and constraints ------------------------------------------------------------
+    def _matrix(self, name: str, guess: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+                scale: np.ndarray) -> ca.MX:
+        n, M = len(scale), self.n_points
+        sym = ca.MX.sym(name, n, M)
+        col = lambda x: np.repeat(np.asarray(x, float).reshape(n, 1), M, axis=1)  # noqa: E731
+        sc = col(scale)
+        self._vars.append((name, sym, col(lower) / sc, col(upper) / sc,
+                           np.asarray(guess, float).reshape(n, M) / sc, sc))
+        return sym * ca.DM(sc)
+
+    def add_variable(self, name, n, *, lower, upper, guess, scale=1.0):
+        sym = ca.MX.sym(name, n, 1)
+        f = lambda x: np.broadcast_to(np.asarray(x, float), (n,)).reshape(n, 1)  # noqa: E731
+        sc = f(scale)
+        self._vars.append((name, sym, f(lower) / sc, f(upper) / sc, np.clip(
+            f(guess), f(lower), f(upper)) / sc, sc))
+        expr = sym * ca.DM(sc)
+        self.variables[name] = expr
+        return expr
+
+    def add_constraint(self, name, expr, *, lower, upper):
+        expr = ca.vec(expr)
+        n = expr.shape[0]
+        lo = np.broadcast_to(np.asarray(lower, float), (n,)).copy()
+        hi = np.broadcast_to(np.asarray(upper, float), (n,)).copy()
+        self._cons.append((name, expr, lo, hi))
+
+    # -- the trajectory interface ------------------------------------------------------------
+    @property
+    def h(self):
+        """Interval lengths (1 x N), numbers for a fixed T, expressions of T otherwise."""
+        c, d = self.mesh_c[::2], self.mesh_d[::2]
+        dc, dd = np.diff(c), np.diff(d)
+        if not np.any(dd):
+            return ca.DM(dc).T
+        return ca.DM(dc).T + ca.DM(dd).T * self.final_time
+
+    def point_times(self):
+        if not np.any(self.mesh_d):
+            return self.mesh_c.copy()
+        return ca.DM(self.mesh_c).T + ca.DM(self.mesh_d).T * self.final_time
+
+    def integrate(self, row):
+        # Simpson's rule per interval: h_k/6 (r_k + 4 r_{k+1/2} + r_{k+1}).
+        r = row
+        per_interval = r[:, 0:-1:2] + 4 * r[:, 1::2] + r[:, 2::2]
+        return ca.mtimes(per_interval, (self.h / 6.0).T)
+
+    def state_at(self, time):
+        c, d = self.mesh_c[::2], self.mesh_d[::2]
+        fixed = np.flatnonzero(d == 0)
+        t_fixed = c[fixed[-1]]
+        if not (0.0 <= time <= t_fixed + 1e-12):
+            raise ValueError(f"time {time} is outside the horizon [0, {t_fixed}]")
+        k = int(np.clip(np.searchsorted(c, time, side="right") - 1, 0, self.N - 1))
+        if d[k + 1] != 0:  # time is the fixed breakpoint itself
+            k -= 1
+        h = float(c[k + 1] - c[k])
+        s = time - c[k]
+        cubic = lambda x, f: (  # noqa: E731
+            x[:, 2 * k] + f[:, 2 * k] * s
+            + (-3 * f[:, 2 * k] + 4 * f[:, 2 * k + 1] - f[:, 2 * k + 2]) * s**2 / (2 * h)
+            + (2 * f[:, 2 * k] - 4 * f[:, 2 * k + 1] + 2 * f[:, 2 * k + 2]) * s**3 / (3 * h**2))
+        return cubic(self.q, self.v), cubic(self.v, self.a)
+
+
+class HermiteSimpson(Transcription):
+    """Hermite-Simpson direct collocation with implicit dynamics (see module docstring).
+
+    Args:
+        nodes: number of mesh intervals N (the NLP has 2N+1 collocation points).
+    """
+
+    def __init__(self, nodes: int = 40):
+        if nodes < 1:
+            raise ValueError("nodes must be >= 1")
+        self.nodes = nodes
+
+    def mesh(self, problem: Problem) -> tuple[np.ndarray, np.ndarray]:
+        """Point times t_j = c_j + d_j T of the 2N+1 collocation points.
+
+        A fixed T gives a uniform mesh (d = 0). A free T with state responses keeps the mesh
+        fixed up to the last state-response time t_s (so that q(t_s) stays a fixed point of a
+        fixed interval) and stretches the remaining intervals over [t_s, T]; without state
+        responses the whole uniform mesh stretches with T (t_j = s_j T).
+        """
+        N, T = self.nodes, problem.horizon.guess
+        frac = np.linspace(0.0, 1.0, N + 1)
+        if not problem.horizon.is_free:
+            c, d = T * frac, np.zeros(N + 1)
+        else:
+            ts = max((c.time for c in problem.constraints if hasattr(c, "time")), default=0.0)
+            if ts <= 0.0:
+                c, d = np.zeros(N + 1), frac
+            else:
+                if ts >= problem.horizon.lower:
+                    raise ValueError(f"a free final time needs its lower bound above the last "
+                                     f"state-response time {ts} s")
+                n1 = int(np.clip(round(N * ts / T), 1, N - 1))
+                r = np.linspace(0.0, 1.0, N - n1 + 1)
+                c = np.concatenate([np.linspace(0.0, ts, n1 + 1), ts * (1 - r[1:])])
+                d = np.concatenate([np.zeros(n1 + 1), r[1:]])
+        cp = np.empty(2 * N + 1)
+        dp = np.empty(2 * N + 1)
+        cp[::2], dp[::2] = c, d
+        cp[1::2], dp[1::2] = 0.5 * (c[:-1] + c[1:]), 0.5 * (d[:-1] + d[1:])
+        return cp, dp
+
+    def transcribe(self, problem: Problem, guess: GuessProvider) -> NLP:
+        mesh_c, mesh_d = self.mesh(problem)
+        g0 = guess(mesh_c + mesh_d * problem.horizon.guess)
+        traj = _Builder(problem, self.nodes, g0, (mesh_c, mesh_d))
+        N, M = self.nodes, traj.n_points
+        nodes_k, mids, nodes_k1 = list(range(0, M - 1, 2)), list(range(1, M, 2)), \
+            list(range(2, M, 2))
+
+        # Equations of motion at every point, scaled by the torque scale of each DOF.
+        tau_full = ca.MX.zeros(traj.nv, M)
+        B = np.zeros((traj.nv, traj.n_tau))
+        B[problem.actuated, np.arange(traj.n_tau)] = 1.0
+        if traj.n_tau:
+            tau_full = ca.mtimes(ca.DM(B), traj.tau)
+        for element in problem.forces:
+            tau_full = tau_full + element.generalized_force(traj, traj.controls[element.name])
+        idf = problem.dynamics.map(M)
+        eom = idf(traj.q, traj.v, traj.a) - tau_full
+        eom_scale = self._eom_scale(problem, traj, B)
+        traj.add_constraint("dynamics", eom / ca.DM(np.repeat(eom_scale[:, None], M, axis=1)),
+                            lower=0.0, upper=0.0)
+
+        # Collocation: Simpson defects and Hermite midpoints for x = (q, v), xdot = (v, a).
+        n_rows = traj.nv
+        h = ca.repmat(traj.h, n_rows, 1)
+        for label, x, xd, sc in (("q", traj.q, traj.v, traj.q_scale),
+                                 ("v", traj.v, traj.a, traj.v_scale)):
+            scm = ca.DM(np.repeat(sc[:, None], N, axis=1))
+            xk, xm, x1 = x[:, nodes_k], x[:, mids], x[:, nodes_k1]
+            fk, fm, f1 = xd[:, nodes_k], xd[:, mids], xd[:, nodes_k1]
+            traj.add_constraint(f"collocation_{label}",
+                                (x1 - xk - h / 6 * (fk + 4 * fm + f1)) / scm, lower=0, upper=0)
+            traj.add_constraint(f"midpoint_{label}",
+                                (xm - (xk + x1) / 2 - h / 8 * (fk - f1)) / scm, lower=0, upper=0)
+
+        for element in problem.forces:
+            element.impose(traj, traj.controls[element.name])
+        for constraint in problem.constraints:
+            constraint.impose(traj)
+        nominal = problem.measure.nominal(traj)
+        f = problem.measure.expression(traj) / nominal
+
+        # Assemble.
+        names, syms, lbx, ubx, x0, scales = zip(*traj._vars, strict=True)
+        x = ca.vertcat(*[ca.vec(s) for s in syms])
+        flat = lambda arrs: np.concatenate([np.asarray(a).reshape(-1, order="F")  # noqa: E731
+                                            for a in arrs])
+        lbx, ubx, x0, xscale = flat(lbx), flat(ubx), flat(x0), flat(scales)
+        x0 = np.clip(x0, lbx, ubx)
+        groups, start = {}, 0
+        for cname, expr, _, _ in traj._cons:
+            n = expr.shape[0]
+            prev = groups.get(cname)
+            groups[cname] = slice(prev.start if prev else start, start + n)
+            start += n
+        g = ca.vertcat(*[c[1] for c in traj._cons]) if traj._cons else ca.MX(0, 1)
+        lbg = np.concatenate([c[2] for c in traj._cons]) if traj._cons else np.zeros(0)
+        ubg = np.concatenate([c[3] for c in traj._cons]) if traj._cons else np.zeros(0)
+
+        offsets, o = {}, 0
+        for name, sym in zip(names, syms, strict=True):
+            offsets[name] = (o, sym.shape)
+            o += sym.numel()
+        is_free = problem.horizon.is_free
+
+        def unpack(w: np.ndarray) -> dict[str, np.ndarray]:
+            phys = np.asarray(w, float).reshape(-1) * xscale
+            out = {}
+            for name, (start, shape) in offsets.items():
+                out[name] = phys[start:start + shape[0] * shape[1]].reshape(shape, order="F")
+            T = float(out["final_time"][0, 0]) if is_free else problem.horizon.guess
+            out["final_time"] = T
+            out["t"] = mesh_c + mesh_d * T
+            return out
+
+        expandable = not any(problem.dynamics.is_a(kind) for kind in ("External",))
+        return NLP(x=x, f=f, g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, x0=x0,
+                   constraint_groups=groups, unpack=unpack, expandable=expandable,
+                   info={"nodes": N, "points": M, "n_variables": int(x.shape[0]),
+                         "n_constraints": int(g.shape[0]), "objective_nominal": nominal,
+                         "eom_scale_flat": np.tile(eom_scale, M)})
+
+    @staticmethod
+    def _eom_scale(problem: Problem, traj: _Builder, B: np.ndarray) -> np.ndarray:
+        """Torque scale for actuated rows; for unactuated rows the guess's ID magnitude."""
+        scale = np.ones(traj.nv)
+        if traj.n_tau:
+            scale[problem.actuated] = traj.tau_scale
+        unact = np.setdiff1d(np.arange(traj.nv), problem.actuated)
+        if unact.size:
+            g = traj.guess
+            tau_id = np.asarray(problem.dynamics.map(traj.n_points)(g["q"], g["v"], g["a"]))
+            mag = np.max(np.abs(tau_id[unact]), axis=1)
+            scale[unact] = np.where(mag > 1e-6, mag, 1.0)
+        return scale
