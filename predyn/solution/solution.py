@@ -34,6 +34,9 @@ class Solution:
         tau: (n_tau, M) joint torques of the actuated DOF (N m or N).
         dof_names: one name per velocity DOF; tau_names: names of the actuated DOF.
         controls: unknowns of force elements, name -> (n, M) (e.g. contact forces, N).
+        extras: derived quantities at the points, name -> (n, M), for views and exports;
+            by convention ``grf_<side>`` (3, M) ground reaction force on a foot (N, world
+            frame) and ``cop_<side>`` (3, M) its centre of pressure (m, world frame).
         model_path: the URDF the motion belongs to (for playback), or None.
         converged: whether the solver reported success.
         status: the solver's status in its own words.
@@ -50,6 +53,7 @@ class Solution:
     dof_names: list[str]
     tau_names: list[str]
     controls: dict[str, np.ndarray] = field(default_factory=dict)
+    extras: dict[str, np.ndarray] = field(default_factory=dict)
     model_path: str | None = None
     root: str = "fixed"
     converged: bool = False
@@ -115,7 +119,8 @@ class Solution:
                 "converged": self.converged, "status": self.status,
                 "objective": self.objective, "iterations": self.iterations,
                 "solve_time_s": self.solve_time_s, "final_time": self.final_time,
-                "controls": sorted(self.controls), "summary": self.summary}
+                "controls": sorted(self.controls), "extras": sorted(self.extras),
+                "summary": self.summary}
 
     def save(self, folder: str | Path) -> Path:
         """Write ``solution.npz``, ``summary.json`` and ``trajectories.csv`` into ``folder``."""
@@ -123,6 +128,7 @@ class Solution:
         folder.mkdir(parents=True, exist_ok=True)
         arrays = {"t": self.t, "q": self.q, "v": self.v, "a": self.a, "tau": self.tau}
         arrays.update({f"control__{k}": v for k, v in self.controls.items()})
+        arrays.update({f"extra__{k}": v for k, v in self.extras.items()})
         meta = json.dumps(self.metadata(), default=_json_default)
 
         def write_npz(fh):
@@ -162,10 +168,11 @@ class Solution:
         with np.load(path, allow_pickle=False) as data:
             meta = json.loads(str(data["metadata"]))
             controls = {k: np.array(data[f"control__{k}"]) for k in meta.get("controls", [])}
+            extras = {k: np.array(data[f"extra__{k}"]) for k in meta.get("extras", [])}
             return cls(t=np.array(data["t"]), q=np.array(data["q"]), v=np.array(data["v"]),
                        a=np.array(data["a"]), tau=np.array(data["tau"]),
                        dof_names=list(meta["dof_names"]), tau_names=list(meta["tau_names"]),
-                       controls=controls, model_path=meta.get("model_path"),
+                       controls=controls, extras=extras, model_path=meta.get("model_path"),
                        root=meta.get("root", "fixed"), converged=bool(meta["converged"]),
                        status=meta["status"], objective=float(meta["objective"]),
                        iterations=int(meta["iterations"]),
