@@ -44,7 +44,15 @@ def plot_comparison(entries: list[tuple[str, object]], reference, dof: int, titl
         if reference is not None:
             t = np.linspace(0, reference.final_time, 600)
             r = reference.sample(t)
-            ax.plot(t, conv(r[key][dof]), "k--", label="forward dynamics")
+            y = conv(r[key][dof])
+            ax.plot(t, y, "k--", label="forward dynamics")
+            if key == "tau":
+                # Torques of failed measures reach the +-10 N m bounds; keep the true
+                # torque's scale readable (as the paper's torque figures do).
+                pad = 0.6 * (np.max(y) - np.min(y))
+                ax.set_ylim(np.min(y) - pad, np.max(y) + pad)
+                ax.text(0.01, 0.01, "curves beyond the frame are clipped",
+                        transform=ax.transAxes, fontsize=7, color="0.4")
         ax.set_xlabel("time (s)")
         ax.set_ylabel(ylabel)
         ax.set_xlim(0, t_end)

@@ -1,0 +1,67 @@
+"""Study options: feasibility first, multistart, failures."""
+
+import numpy as np
+import pytest
+
+from predyn.errors import SolverFailure
+from predyn.solution import Solution
+from predyn.solve import IpoptSolver
+from predyn.study import Study
+from predyn.task import BoundaryCondition, Bounds, Horizon, Problem, TorqueSquare
+from predyn.task.guess import interpolated_guess
+from predyn.transcription import HermiteSimpson
+
+
+def _problem(pendulum, true_motion, T, bounds=None):
+    q, v = true_motion.state(np.array([T]))
+    cons = [BoundaryCondition("start", [0.0], [0.0]), BoundaryCondition("end", q[:, 0], v[:, 0])]
+    return Problem(pendulum, Horizon.fixed(T), TorqueSquare(), cons, bounds=bounds)
+
+
+def test_default_guess_is_deterministic(pendulum, true_motion):
+    p = _problem(pendulum, true_motion, 1.79)
+    t = np.linspace(0, 1.79, 11)
+    a, b = interpolated_guess(p)(t), interpolated_guess(p)(t)
+    assert all(np.array_equal(a[k], b[k]) for k in a)
+    assert a["q"][0, 0] == 0.0 and a["q"][0, -1] == pytest.approx(-2.4004, abs=1e-3)
+
+
+def test_feasibility_first_reaches_the_same_optimum(pendulum, true_motion):
+    p = _problem(pendulum, true_motion, 0.43)
+    direct = Study(p, HermiteSimpson(30), IpoptSolver(), log=None).solve()
+    staged = Study(p, HermiteSimpson(30), IpoptSolver(), feasibility_first=True,
+                   log=None).solve()
+    assert staged.converged
+    assert staged.objective == pytest.approx(direct.objective, rel=1e-6)
+
+
+def test_multistart_finds_the_lower_of_several_local_optima(pendulum, true_motion):
+    p = _problem(pendulum, true_motion, 1.79)
+    single = Study(p, HermiteSimpson(40), IpoptSolver(), log=None)
+    objectives = set()
+    from predyn.task.guess import perturbed_guess
+
+    base = interpolated_guess(p)
+    for k in range(0, 7):
+        g = base if k == 0 else perturbed_guess(p, base, k)
+        s = single._solve_once(p, g, "")
+        if s.converged:
+            objectives.add(round(s.objective, 6))
+    assert len(objectives) >= 2, "case 2 has more than one local optimum"
+    best = Study(p, HermiteSimpson(40), IpoptSolver(), multistart=6, log=None).solve()
+    assert best.objective == pytest.approx(min(objectives), abs=1e-6)
+    assert best.summary["starts"] == 7
+
+
+def test_infeasible_problem_fails_with_reason_and_keeps_last_iterate(pendulum, true_motion,
+                                                                     tmp_path):
+    p0 = _problem(pendulum, true_motion, 0.43)
+    b = Bounds.from_skeleton(pendulum, p0.actuated)
+    b.tau_lower[:], b.tau_upper[:] = -1e-3, 1e-3  # too weak to slow the fall as the truth did
+    p = _problem(pendulum, true_motion, 0.43, bounds=b)
+    study = Study(p, HermiteSimpson(20), IpoptSolver(max_iterations=200), log=None)
+    with pytest.raises(SolverFailure) as err:
+        study.solve(keep_failed=tmp_path / "failed", raise_on_failure=True)
+    assert "infeasib" in str(err.value).lower() or "restoration" in str(err.value).lower()
+    kept = Solution.load(tmp_path / "failed")
+    assert not kept.converged and kept.q.shape == (1, 41)

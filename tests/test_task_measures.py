@@ -1,0 +1,102 @@
+"""Each performance measure on small pendulum problems."""
+
+import numpy as np
+import pytest
+
+from predyn.solve import IpoptSolver
+from predyn.study import Study
+from predyn.task import (
+    BoundaryCondition,
+    Constant,
+    Horizon,
+    MinimumTime,
+    MinMax,
+    Problem,
+    TorqueSquare,
+)
+from predyn.transcription import HermiteSimpson
+
+
+def _case1(pendulum, true_motion, measure, horizon=None):
+    q, v = true_motion.state(np.array([0.43]))
+    bcs = [BoundaryCondition("start", [0.0], [0.0]), BoundaryCondition("end", q[:, 0], v[:, 0])]
+    return Problem(pendulum, horizon or Horizon.fixed(0.43), measure, bcs)
+
+
+def _solve(problem, nodes=40):
+    return Study(problem, HermiteSimpson(nodes), IpoptSolver(), log=None).solve()
+
+
+def test_torque_square_integral_of_a_known_trajectory(pendulum):
+    """J of eq. 17 on a prescribed guess equals the analytic integral."""
+    import casadi as ca
+
+    T = 0.8
+    problem = Problem(pendulum, Horizon.fixed(T), TorqueSquare())
+    hs = HermiteSimpson(40)
+
+    def guess(t):
+        q = np.sin(t)[None, :]
+        return {"q": q, "v": np.cos(t)[None, :], "a": -np.sin(t)[None, :],
+                "tau": (2.0 + np.cos(3 * t))[None, :]}
+
+    nlp = hs.transcribe(problem, guess)
+    f = float(ca.Function("f", [nlp.x], [nlp.f])(nlp.x0)) * nlp.info["objective_nominal"]
+    exact = 4 * T + 4 * np.sin(3 * T) / 3 + T / 2 + np.sin(6 * T) / 12
+    assert f == pytest.approx(exact, rel=1e-8)
+
+
+def test_weighted_torque_square_weights_each_dof(pendulum):
+    import casadi as ca
+
+    problem = Problem(pendulum, Horizon.fixed(1.0), TorqueSquare(weights=[0.25]))
+    nlp = HermiteSimpson(10).transcribe(problem, lambda t: {
+        "q": 0 * t[None, :], "v": 0 * t[None, :], "a": 0 * t[None, :],
+        "tau": np.full((1, t.size), 2.0)})
+    f = float(ca.Function("f", [nlp.x], [nlp.f])(nlp.x0)) * nlp.info["objective_nominal"]
+    assert f == pytest.approx(0.25 * 4.0 * 1.0, rel=1e-12)
+    with pytest.raises(ValueError):
+        TorqueSquare(weights=[-1.0])
+
+
+def test_min_max_minimizes_the_peak_torque(pendulum, true_motion):
+    ts = _solve(_case1(pendulum, true_motion, TorqueSquare()))
+    mm = _solve(_case1(pendulum, true_motion, MinMax()))
+    assert mm.converged and ts.converged
+    peak = np.max(np.abs(mm.tau))
+    assert mm.objective == pytest.approx(peak, rel=1e-6)  # the epigraph bound is tight
+    assert peak < np.max(np.abs(ts.tau)) - 1e-3           # and lower than torque-square's
+    # Min-max torque is flat at +-peak over most of the motion.
+    assert np.mean(np.abs(np.abs(mm.tau) - peak) < 1e-3 * peak) > 0.8
+
+
+def test_minimum_time_shortens_the_horizon_to_bang_bang(pendulum, true_motion):
+    sol = _solve(_case1(pendulum, true_motion, MinimumTime(), Horizon.free(0.01, 0.43, 0.43)))
+    assert sol.converged
+    assert sol.final_time < 0.5 * 0.43
+    assert sol.objective == pytest.approx(sol.final_time)
+    assert np.mean(np.abs(sol.tau) > 9.9) > 0.8  # at the +-10 N m bounds almost throughout
+
+
+def test_minimum_time_needs_a_free_final_time(pendulum, true_motion):
+    with pytest.raises(ValueError, match="free final time"):
+        _case1(pendulum, true_motion, MinimumTime())
+
+
+def test_constant_measure_gives_a_feasible_point(pendulum, true_motion):
+    sol = _solve(_case1(pendulum, true_motion, Constant()))
+    assert sol.converged and sol.objective == 0.0
+    assert sol.summary["constraint_violation"] < 1e-8
+    q, v = true_motion.state(np.array([0.43]))
+    assert sol.q[0, -1] == pytest.approx(q[0, 0], abs=1e-8)
+    assert sol.v[0, -1] == pytest.approx(v[0, 0], abs=1e-8)
+
+
+def test_weighted_sum_of_measures(pendulum, true_motion):
+    measure = 1.0 * TorqueSquare() + 0.1 * MinimumTime()
+    assert measure.needs_free_time
+    sol = _solve(_case1(pendulum, true_motion, measure, Horizon.free(0.05, 0.43, 0.43)))
+    ts_only = _solve(_case1(pendulum, true_motion, TorqueSquare()))
+    assert sol.converged
+    assert sol.final_time < 0.43 - 1e-3      # time is worth something now
+    assert np.max(np.abs(sol.tau)) > np.max(np.abs(ts_only.tau))

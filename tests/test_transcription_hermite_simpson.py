@@ -1,0 +1,66 @@
+"""Hermite-Simpson collocation: interpolants, mesh refinement, state responses."""
+
+import numpy as np
+import pytest
+
+from predyn.solve import IpoptSolver
+from predyn.study import Study
+from predyn.task import BoundaryCondition, Horizon, Problem, StateResponse, TorqueSquare
+from predyn.task.guess import interpolated_guess
+from predyn.transcription import HermiteSimpson
+from predyn.transcription.hermite_simpson import interpolate, interpolate_quadratic
+
+
+def test_interpolants_are_exact_for_cubic_motion():
+    t_pts = np.linspace(0, 1.3, 2 * 7 + 1)
+    q = lambda t: 0.3 - 2 * t + 1.5 * t**2 - 0.7 * t**3  # noqa: E731
+    v = lambda t: -2 + 3 * t - 2.1 * t**2  # noqa: E731
+    a = lambda t: 3 - 4.2 * t  # noqa: E731
+    t = np.linspace(0, 1.3, 97)
+    assert np.allclose(interpolate(t, t_pts, q(t_pts)[None], v(t_pts)[None])[0], q(t), atol=1e-12)
+    assert np.allclose(interpolate_quadratic(t, t_pts, a(t_pts)[None])[0], a(t), atol=1e-12)
+
+
+def _pendulum_problem(pendulum, true_motion, T, responses=()):
+    q, v = true_motion.state(np.array([T]))
+    cons = [BoundaryCondition("start", [0.0], [0.0]), BoundaryCondition("end", q[:, 0], v[:, 0])]
+    for tj in responses:
+        cons.append(StateResponse(tj, true_motion.state(np.array([tj]))[0][:, 0]))
+    return Problem(pendulum, Horizon.fixed(T), TorqueSquare(), cons)
+
+
+@pytest.mark.parametrize("T,nodes,responses", [(0.43, 40, ()), (1.79, 60, (0.76, 1.30))])
+def test_mesh_refinement_changes_the_objective_by_less_than_0_1_percent(
+        pendulum, true_motion, T, nodes, responses):
+    problem = _pendulum_problem(pendulum, true_motion, T, responses)
+    j = [Study(problem, HermiteSimpson(n), IpoptSolver(), log=None).solve().objective
+         for n in (nodes, 2 * nodes)]
+    assert abs(j[1] - j[0]) / abs(j[1]) < 1e-3
+
+
+def test_state_response_off_grid_holds_in_the_interpolant(pendulum, true_motion):
+    tj = 0.7631  # not a multiple of the step 1.79/60
+    problem = _pendulum_problem(pendulum, true_motion, 1.79, (tj,))
+    sol = Study(problem, HermiteSimpson(60), IpoptSolver(), log=None).solve()
+    assert sol.converged
+    q_true = true_motion.state(np.array([tj]))[0][0, 0]
+    assert sol.sample(np.array([tj]))["q"][0, 0] == pytest.approx(q_true, abs=1e-8)
+
+
+def test_equations_of_motion_hold_at_all_points_and_between_them(pendulum, true_motion):
+    problem = _pendulum_problem(pendulum, true_motion, 0.43)
+    sol = Study(problem, HermiteSimpson(40), IpoptSolver(), log=None).solve()
+    assert sol.summary["dynamics_residual"] < 1e-8
+    resid = 0.0267 * sol.a[0] + 0.5 * 9.81 * 0.2 * np.cos(sol.q[0]) - sol.tau[0]
+    assert np.max(np.abs(resid)) < 1e-8
+    # Between the points the interpolated motion stays physical to the scheme's accuracy.
+    t = np.linspace(0, 0.43, 1001)
+    s = sol.sample(t)
+    fine = 0.0267 * s["a"][0] + 0.5 * 9.81 * 0.2 * np.cos(s["q"][0]) - s["tau"][0]
+    assert np.max(np.abs(fine)) < 1e-3 * np.max(np.abs(sol.tau))
+
+
+def test_scaling_brings_the_unknowns_to_order_one(pendulum, true_motion):
+    problem = _pendulum_problem(pendulum, true_motion, 0.43)
+    nlp = HermiteSimpson(20).transcribe(problem, interpolated_guess(problem))
+    assert 0.05 < np.max(np.abs(nlp.x0)) <= 1.0 + 1e-12
