@@ -64,3 +64,12 @@ def test_scaling_brings_the_unknowns_to_order_one(pendulum, true_motion):
     problem = _pendulum_problem(pendulum, true_motion, 0.43)
     nlp = HermiteSimpson(20).transcribe(problem, interpolated_guess(problem))
     assert 0.05 < np.max(np.abs(nlp.x0)) <= 1.0 + 1e-12
+
+
+def test_scaling_changes_neither_the_feasible_set_nor_the_optimum(pendulum, true_motion):
+    problem = _pendulum_problem(pendulum, true_motion, 0.43)
+    on = Study(problem, HermiteSimpson(30), IpoptSolver(), log=None).solve()
+    off = Study(problem, HermiteSimpson(30, scaling=False), IpoptSolver(), log=None).solve()
+    assert on.converged and off.converged
+    assert off.objective == pytest.approx(on.objective, rel=1e-6)
+    assert np.allclose(off.q, on.q, atol=1e-6)

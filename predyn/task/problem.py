@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from predyn.errors import ModelError
 from predyn.skeleton import Skeleton
 from predyn.task.constraints.base import Constraint
 from predyn.task.forces import ForceElement
@@ -78,6 +79,12 @@ class Problem:
     dynamics: ca.Function | None = None
 
     def __post_init__(self) -> None:
+        if not self.skeleton.is_euclidean:
+            # Collocation integrates q with qdot directly; a quaternion root would need a Lie
+            # group integrator. Build the root from 3 prismatic + 3 revolute joints instead.
+            raise ModelError("predictions need a model with nq == nv (no free-flyer or "
+                             "spherical joints); give the root as 6 one-DOF joints",
+                             file=str(self.skeleton.path) if self.skeleton.path else None)
         if self.actuated is None:
             self.actuated = np.arange(self.skeleton.nv)
         self.actuated = np.asarray(self.actuated, dtype=int)

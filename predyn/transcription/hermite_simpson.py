@@ -74,7 +74,7 @@ class _Builder(SymbolicTrajectory):
     """The symbolic trajectory of one transcription, with its variable and constraint lists."""
 
     def __init__(self, problem: Problem, nodes: int, guess: dict[str, np.ndarray],
-                 mesh: tuple[np.ndarray, np.ndarray]):
+                 mesh: tuple[np.ndarray, np.ndarray], scaling: bool = True):
         self.problem = problem
         self.N = nodes
         self.n_points = 2 * nodes + 1
@@ -89,10 +89,12 @@ class _Builder(SymbolicTrajectory):
 
         b = problem.bounds
         M = self.n_points
-        self.q_scale = _scale(guess["q"], b.q_lower, b.q_upper)
-        self.v_scale = _scale(guess["v"], b.v_lower, b.v_upper)
-        self.a_scale = _scale(guess["a"], b.a_lower, b.a_upper)
-        self.tau_scale = _scale(guess["tau"], b.tau_lower, b.tau_upper)
+        self.scaling = scaling
+        scale = _scale if scaling else (lambda g, lo, hi: np.ones(lo.shape))
+        self.q_scale = scale(guess["q"], b.q_lower, b.q_upper)
+        self.v_scale = scale(guess["v"], b.v_lower, b.v_upper)
+        self.a_scale = scale(guess["a"], b.a_lower, b.a_upper)
+        self.tau_scale = scale(guess["tau"], b.tau_lower, b.tau_upper)
         self.tau_limits = problem.tau_limits
         self.q = self._matrix("q", guess["q"], b.q_lower, b.q_upper, self.q_scale)
         self.v = self._matrix("v", guess["v"], b.v_lower, b.v_upper, self.v_scale)
@@ -102,13 +104,14 @@ class _Builder(SymbolicTrajectory):
         for element in problem.forces:
             lo, hi = element.control_bounds()
             g = guess.get(element.name, np.zeros((element.n_controls, M)))
-            self.controls[element.name] = self._matrix(element.name, g, lo, hi,
-                                                       element.control_scale())
+            sc = element.control_scale() if scaling else np.ones(element.n_controls)
+            self.controls[element.name] = self._matrix(element.name, g, lo, hi, sc)
         hz = problem.horizon
         self.final_time_guess = hz.guess
         if hz.is_free:
             self.final_time = self.add_variable("final_time", 1, lower=hz.lower,
-                                                upper=hz.upper, guess=hz.guess, scale=hz.guess)
+                                                upper=hz.upper, guess=hz.guess,
+                                                scale=hz.guess if scaling else 1.0)
         else:
             self.final_time = hz.guess
 
@@ -184,12 +187,15 @@ class HermiteSimpson(Transcription):
 
     Args:
         nodes: number of mesh intervals N (the NLP has 2N+1 collocation points).
+        scaling: scale unknowns, constraints and objective to O(1) (eq. 13). Scaling changes
+            neither the feasible set nor the optimum, only how well IPOPT sees them.
     """
 
-    def __init__(self, nodes: int = 40):
+    def __init__(self, nodes: int = 40, scaling: bool = True):
         if nodes < 1:
             raise ValueError("nodes must be >= 1")
         self.nodes = nodes
+        self.scaling = scaling
 
     def mesh(self, problem: Problem) -> tuple[np.ndarray, np.ndarray]:
         """Point times t_j = c_j + d_j T of the 2N+1 collocation points.
@@ -224,7 +230,7 @@ class HermiteSimpson(Transcription):
     def transcribe(self, problem: Problem, guess: GuessProvider) -> NLP:
         mesh_c, mesh_d = self.mesh(problem)
         g0 = guess(mesh_c + mesh_d * problem.horizon.guess)
-        traj = _Builder(problem, self.nodes, g0, (mesh_c, mesh_d))
+        traj = _Builder(problem, self.nodes, g0, (mesh_c, mesh_d), self.scaling)
         N, M = self.nodes, traj.n_points
         nodes_k, mids, nodes_k1 = list(range(0, M - 1, 2)), list(range(1, M, 2)), \
             list(range(2, M, 2))
@@ -239,7 +245,7 @@ class HermiteSimpson(Transcription):
             tau_full = tau_full + element.generalized_force(traj, traj.controls[element.name])
         idf = problem.dynamics.map(M)
         eom = idf(traj.q, traj.v, traj.a) - tau_full
-        eom_scale = self._eom_scale(problem, traj, B)
+        eom_scale = self._eom_scale(problem, traj) if self.scaling else np.ones(traj.nv)
         traj.add_constraint("dynamics", eom / ca.DM(np.repeat(eom_scale[:, None], M, axis=1)),
                             lower=0.0, upper=0.0)
 
@@ -260,7 +266,7 @@ class HermiteSimpson(Transcription):
             element.impose(traj, traj.controls[element.name])
         for constraint in problem.constraints:
             constraint.impose(traj)
-        nominal = problem.measure.nominal(traj)
+        nominal = problem.measure.nominal(traj) if self.scaling else 1.0
         f = problem.measure.expression(traj) / nominal
 
         # Assemble.
@@ -304,7 +310,7 @@ class HermiteSimpson(Transcription):
                          "eom_scale_flat": np.tile(eom_scale, M)})
 
     @staticmethod
-    def _eom_scale(problem: Problem, traj: _Builder, B: np.ndarray) -> np.ndarray:
+    def _eom_scale(problem: Problem, traj: _Builder) -> np.ndarray:
         """Torque scale for actuated rows; for unactuated rows the guess's ID magnitude."""
         scale = np.ones(traj.nv)
         if traj.n_tau:
