@@ -73,7 +73,7 @@ class Skeleton:
 
     @property
     def is_euclidean(self) -> bool:
-        """True when q lives in R^nq with nq == nv (no quaternions, no unbounded angles in SO(2))."""
+        """True when q lives in R^nq with nq == nv (no quaternions, no SO(2) angles)."""
         return self.model.nq == self.model.nv and all(
             j.nq == j.nv for j in self.model.joints[1:])
 

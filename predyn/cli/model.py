@@ -1,0 +1,64 @@
+"""``predyn model``: build the generated human models, or print a summary of any URDF.
+
+    predyn model build [--stature M] [--mass KG] [--kind human55|sagittal|sagittal-arms] --out PATH
+    predyn model info PATH [--root fixed|free-flyer]
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from predyn.errors import InputError
+from predyn.skeleton.human55 import DEFAULT_MASS, DEFAULT_STATURE, write_human55, write_sagittal
+from predyn.skeleton.info import format_model_info, model_info
+
+KINDS = ("human55", "sagittal", "sagittal-arms")
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser("model", help="build the generated human models or inspect a URDF",
+                              description="Build predyn's human models or summarise a URDF.")
+    sub = p.add_subparsers(dest="model_command", metavar="ACTION")
+    sub.required = True
+
+    b = sub.add_parser("build", help="write a generated model (URDF) for a subject",
+                       description="Write the 55-DOF human (or its sagittal reduction) for a "
+                                   "subject of given stature and body mass.")
+    # Numbers are validated by the generator, so that a bad value gives one line and exit 2.
+    b.add_argument("--stature", default=str(DEFAULT_STATURE), metavar="M",
+                   help=f"stature in m (default {DEFAULT_STATURE})")
+    b.add_argument("--mass", default=str(DEFAULT_MASS), metavar="KG",
+                   help=f"body mass in kg (default {DEFAULT_MASS:g})")
+    b.add_argument("--kind", choices=KINDS, default="human55",
+                   help="human55 (55 DOF), sagittal (10 DOF) or sagittal-arms (12 DOF)")
+    b.add_argument("--out", required=True, metavar="PATH", help="URDF file to write")
+    b.set_defaults(func=_build)
+
+    i = sub.add_parser("info", help="print DOF table, limits and masses of a URDF",
+                       description="Summarise any URDF: DOF table (limits in deg or m), "
+                                   "total and segment masses, frame count.")
+    i.add_argument("path", help="URDF file")
+    i.add_argument("--root", choices=("fixed", "free-flyer"), default="fixed",
+                   help="root joint added by Pinocchio (default fixed)")
+    i.set_defaults(func=_info)
+
+
+def _build(args: argparse.Namespace) -> int:
+    try:
+        if args.kind == "human55":
+            path = write_human55(args.out, args.stature, args.mass)
+            ndof = 55
+        else:
+            arms = args.kind == "sagittal-arms"
+            path = write_sagittal(args.out, args.stature, args.mass, arms=arms)
+            ndof = 12 if arms else 10
+    except OSError as exc:
+        raise InputError(f"cannot write: {exc.strerror or exc}", file=args.out) from exc
+    print(f"wrote {path} ({args.kind}, {ndof} DOF, stature {float(args.stature):g} m, "
+          f"mass {float(args.mass):g} kg)")
+    return 0
+
+
+def _info(args: argparse.Namespace) -> int:
+    print(format_model_info(model_info(args.path, root=args.root)))
+    return 0

@@ -1,0 +1,105 @@
+"""``predyn model build`` and ``predyn model info``."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import sysconfig
+from pathlib import Path
+
+import pytest
+
+from predyn.cli import main
+from predyn.skeleton import build_human55, build_sagittal
+from predyn.skeleton.info import model_info
+
+ROOT = Path(__file__).resolve().parents[1]
+ERD = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix/share/example-robot-data/robots"
+HUMAN = ERD / "human_description/robots/human.urdf"
+TALOS = ERD / "talos_data/robots/talos_reduced.urdf"
+needs_erd = pytest.mark.skipif(not (HUMAN.is_file() and TALOS.is_file()),
+                               reason="example-robot-data not installed")
+
+
+def test_build_writes_the_generator_output(tmp_path, capsys):
+    out = tmp_path / "h.urdf"
+    assert main(["model", "build", "--stature", "1.8", "--mass", "80", "--out", str(out)]) == 0
+    assert out.read_text() == build_human55(1.8, 80.0)
+    assert "55 DOF" in capsys.readouterr().out
+    sag = tmp_path / "s.urdf"
+    assert main(["model", "build", "--kind", "sagittal", "--out", str(sag)]) == 0
+    assert sag.read_text() == build_sagittal()
+    arms = tmp_path / "a.urdf"
+    assert main(["model", "build", "--kind", "sagittal-arms", "--out", str(arms)]) == 0
+    assert arms.read_text() == build_sagittal(arms=True)
+
+
+def test_info_on_human55(capsys):
+    assert main(["model", "info", str(ROOT / "models/human55.urdf")]) == 0
+    out = capsys.readouterr().out
+    assert "nq 55, nv 55" in out
+    assert "pelvis_tx" in out and "right_toe_flexion" in out
+    assert "total mass: 75.000 kg" in out
+    assert "left_thigh" in out and "14.16" in out
+    row = next(ln for ln in out.splitlines() if " left_knee_flexion " in ln).split()
+    assert row[2] == "revolute" and row[3:6] == ["+0.000", "+1.000", "+0.000"]
+    assert row[6:9] == ["-5.0", "135.0", "deg"]
+    info = model_info(ROOT / "models/human55.urdf")
+    assert len(info.dofs) == 55 and info.nframes > 55
+    assert [r.joint for r in info.dofs[:3]] == ["pelvis_tx", "pelvis_ty", "pelvis_tz"]
+
+
+@needs_erd
+@pytest.mark.parametrize("path,root,nv", [(HUMAN, "fixed", 36), (TALOS, "fixed", 32),
+                                          (TALOS, "free-flyer", 38)])
+def test_info_on_third_party_models(path, root, nv, capsys):
+    # their meshes are not resolvable from here: info must not need them
+    assert main(["model", "info", str(path), "--root", root]) == 0
+    out = capsys.readouterr().out
+    assert f"nv {nv}" in out and "total mass:" in out and "frames:" in out
+    assert len(model_info(path, root).dofs) == nv
+
+
+def test_info_as_a_subprocess():
+    r = subprocess.run([sys.executable, "-m", "predyn", "model", "info",
+                        str(ROOT / "models/sagittal.urdf")],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert "nq 10, nv 10" in r.stdout and "l5s1_flexion" in r.stdout
+
+
+def _one_line_error(capfd) -> str:
+    err = capfd.readouterr().err.strip()
+    assert err.startswith("predyn: error:") and "\n" not in err, err
+    return err
+
+
+@pytest.mark.parametrize("args,word", [
+    (["--stature", "0"], "stature"), (["--stature", "-1.7"], "stature"),
+    (["--stature", "abc"], "stature"), (["--mass", "0"], "mass"),
+    (["--mass", "2000"], "mass"), (["--stature", "9"], "stature"),
+])
+def test_build_bad_subject_exits_2_with_one_line(tmp_path, capfd, args, word):
+    out = tmp_path / "x.urdf"
+    assert main(["model", "build", *args, "--out", str(out)]) == 2
+    assert word in _one_line_error(capfd)
+    assert not out.exists()
+
+
+def test_build_unwritable_destination_exits_2(tmp_path, capfd):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    assert main(["model", "build", "--out", str(blocker / "x.urdf")]) == 2
+    _one_line_error(capfd)
+
+
+@pytest.mark.parametrize("content", [None, "<robot", "<foo/>",
+                                     '<robot name="r"><link name="a"/><joint name="j" '
+                                     'type="revolute"><parent link="a"/><child link="b"/>'
+                                     "</joint></robot>"])
+def test_info_missing_or_invalid_file_exits_2_with_one_line(tmp_path, capfd, content):
+    path = tmp_path / "m.urdf"
+    if content is not None:
+        path.write_text(content)
+    assert main(["model", "info", str(path)]) == 2
+    assert str(path) in _one_line_error(capfd)
