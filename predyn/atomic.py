@@ -20,6 +20,10 @@ def atomic_write(path: str | Path, write: Callable[[IO], None], mode: str = "w")
     try:
         with os.fdopen(fd, mode) as fh:
             write(fh)
+        # mkstemp makes owner-only files; results are for everyone the umask allows.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

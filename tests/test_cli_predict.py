@@ -25,7 +25,9 @@ def test_predict_case1_writes_outputs(tmp_path, capsys):
     assert (out / "trajectories.csv").read_text().startswith("time_s,q_pivot,v_pivot")
     text = capsys.readouterr().out
     assert "iter" in text and "objective" in text  # progress lines
-    assert "converged" in text.splitlines()[-1]
+    assert text.splitlines()[-2].startswith("converged")
+    html = out / "motion.html"
+    assert html.stat().st_size > 100_000 and f"wrote {html}" in text.splitlines()[-1]
 
 
 @pytest.mark.parametrize("edit,key,expected", [

@@ -19,6 +19,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", type=Path, default=None,
                    help="output folder (default: out/<config name>)")
     p.add_argument("--quiet", action="store_true", help="no solver progress lines")
+    p.add_argument("--no-html", action="store_true",
+                   help="do not write DIR/motion.html (standalone browser playback)")
     p.set_defaults(func=_run)
 
 
@@ -32,12 +34,28 @@ def _run(args: argparse.Namespace) -> int:
     report = getattr(module, "report", None)
     line = report(solution) if report else default_report(solution)
     print(line)
+    if not args.no_html and solution.model_path:
+        print(write_motion_html(out))
     if not solution.converged:
         reason = solution.summary.get("reason", solution.status)
         print(f"predyn: solver failed: {reason}; last iterate kept in {out} "
               "(marked converged: false)", file=sys.stderr)
         return 1
     return 0
+
+
+def write_motion_html(out: Path) -> str:
+    """DIR/motion.html: the full gait cycle when there is one (DIR/cycle), else the motion."""
+    import time
+
+    from predyn.solution import SOLUTION_FILE, Solution
+    from predyn.viz import export_html
+
+    source = out / "cycle" if (out / "cycle" / SOLUTION_FILE).is_file() else out
+    t0 = time.perf_counter()
+    path = export_html(Solution.load(source), out / "motion.html")
+    return (f"wrote {path} ({path.stat().st_size / 1e6:.2f} MB in "
+            f"{time.perf_counter() - t0:.2f} s); play it in a browser or `predyn view {out}`")
 
 
 def default_report(solution) -> str:
