@@ -5,6 +5,26 @@ the optimal-control problem gets exact derivatives; the tests prove each one equ
 corresponding Pinocchio C++ algorithm.
 """
 
-from predyn.dynamics.rnea import inverse_dynamics
+from predyn.dynamics.codegen import compile_function
+from predyn.dynamics.kinematics import (
+    center_of_mass,
+    center_of_mass_velocity,
+    frame_jacobian,
+    frame_placement,
+    frame_velocity,
+)
+from predyn.dynamics.mirror import MirrorMap, mirror_map
+from predyn.dynamics.rnea import inverse_dynamics, inverse_dynamics_derivatives
 
-__all__ = ["inverse_dynamics"]
+__all__ = [
+    "MirrorMap",
+    "center_of_mass",
+    "center_of_mass_velocity",
+    "compile_function",
+    "frame_jacobian",
+    "frame_placement",
+    "frame_velocity",
+    "inverse_dynamics",
+    "inverse_dynamics_derivatives",
+    "mirror_map",
+]
