@@ -32,6 +32,17 @@ class ForceElement(ABC):
     def control_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper bounds of the unknowns (SI units), each of length n_controls."""
 
+    def control_bounds_at(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Bounds of the unknowns at each collocation point, each (n_controls, len(times)).
+
+        Default: :meth:`control_bounds` at every point. Override for bounds that change in
+        time (e.g. a contact force that must vanish while its point is off the ground).
+        """
+        lo, hi = self.control_bounds()
+        n = len(times)
+        return (np.repeat(np.asarray(lo, float).reshape(-1, 1), n, axis=1),
+                np.repeat(np.asarray(hi, float).reshape(-1, 1), n, axis=1))
+
     @abstractmethod
     def control_scale(self) -> np.ndarray:
         """Typical magnitude of each unknown (for scaling to O(1), eq. 13)."""

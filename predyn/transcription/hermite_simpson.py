@@ -101,8 +101,9 @@ class _Builder(SymbolicTrajectory):
         self.a = self._matrix("a", guess["a"], b.a_lower, b.a_upper, self.a_scale)
         self.tau = self._matrix("tau", guess["tau"], b.tau_lower, b.tau_upper, self.tau_scale)
         self.controls = {}
+        point_times = self.mesh_c + self.mesh_d * problem.horizon.guess
         for element in problem.forces:
-            lo, hi = element.control_bounds()
+            lo, hi = element.control_bounds_at(point_times)
             g = guess.get(element.name, np.zeros((element.n_controls, M)))
             sc = element.control_scale() if scaling else np.ones(element.n_controls)
             self.controls[element.name] = self._matrix(element.name, g, lo, hi, sc)
@@ -120,7 +121,11 @@ class _Builder(SymbolicTrajectory):
                 scale: np.ndarray) -> ca.MX:
         n, M = len(scale), self.n_points
         sym = ca.MX.sym(name, n, M)
-        col = lambda x: np.repeat(np.asarray(x, float).reshape(n, 1), M, axis=1)  # noqa: E731
+
+        def col(x: np.ndarray) -> np.ndarray:  # (n,) per row, or (n, M) per row and point
+            x = np.asarray(x, float)
+            return x.copy() if x.shape == (n, M) else np.repeat(x.reshape(n, 1), M, axis=1)
+
         sc = col(scale)
         self._vars.append((name, sym, col(lower) / sc, col(upper) / sc,
                            np.asarray(guess, float).reshape(n, M) / sc, sc))
@@ -189,13 +194,22 @@ class HermiteSimpson(Transcription):
         nodes: number of mesh intervals N (the NLP has 2N+1 collocation points).
         scaling: scale unknowns, constraints and objective to O(1) (eq. 13). Scaling changes
             neither the feasible set nor the optimum, only how well IPOPT sees them.
+        midpoint_controls: ``"free"`` (tau and force-element unknowns at midpoints are
+            unknowns of their own) or ``"linear"`` (tau_{k+1/2} = (tau_k + tau_{k+1}) / 2, the
+            same for force unknowns, like OpenSim Moco's default). ``"linear"`` removes the
+            node/midpoint oscillation of algebraic unknowns that Simpson's 1-4-1 weights
+            invite when many of them (contact forces) are weakly determined.
     """
 
-    def __init__(self, nodes: int = 40, scaling: bool = True):
+    def __init__(self, nodes: int = 40, scaling: bool = True, midpoint_controls: str = "free"):
         if nodes < 1:
             raise ValueError("nodes must be >= 1")
+        if midpoint_controls not in ("free", "linear"):
+            raise ValueError(f"midpoint_controls must be 'free' or 'linear', got "
+                             f"{midpoint_controls!r}")
         self.nodes = nodes
         self.scaling = scaling
+        self.midpoint_controls = midpoint_controls
 
     def mesh(self, problem: Problem) -> tuple[np.ndarray, np.ndarray]:
         """Point times t_j = c_j + d_j T of the 2N+1 collocation points.
@@ -262,6 +276,15 @@ class HermiteSimpson(Transcription):
             traj.add_constraint(f"midpoint_{label}",
                                 (xm - (xk + x1) / 2 - h / 8 * (fk - f1)) / scm, lower=0, upper=0)
 
+        if self.midpoint_controls == "linear":
+            pairs = [("tau", traj.tau, traj.tau_scale)] if traj.n_tau else []
+            pairs += [(e.name, traj.controls[e.name], e.control_scale() if self.scaling
+                       else np.ones(e.n_controls)) for e in problem.forces]
+            for label, u, sc in pairs:
+                scm = ca.DM(np.repeat(np.asarray(sc, float)[:, None], N, axis=1))
+                traj.add_constraint(f"midpoint_{label}",
+                                    (u[:, mids] - (u[:, nodes_k] + u[:, nodes_k1]) / 2) / scm,
+                                    lower=0, upper=0)
         for element in problem.forces:
             element.impose(traj, traj.controls[element.name])
         for constraint in problem.constraints:
