@@ -24,3 +24,23 @@ def true_motion(pendulum):
     from predyn.simulation import simulate, sine_torque
 
     return simulate(pendulum, sine_torque(0.1, 5.0), [0.0], [0.0], 1.79)
+
+
+def example_robot_model(relative: str):
+    """A free-flyer pin.Model of an example-robot-data URDF; skips when the data is missing."""
+    import pinocchio as pin
+
+    from predyn.dynamics.reference_models import example_robot_urdf
+
+    try:
+        path = example_robot_urdf(relative)
+    except FileNotFoundError as exc:
+        pytest.skip(str(exc))
+    return pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
+
+
+def human55_model():
+    """The committed 55-DOF human as a pin.Model."""
+    import pinocchio as pin
+
+    return pin.buildModelFromUrdf(str(MODELS / "human55.urdf"))

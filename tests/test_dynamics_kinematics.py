@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from functools import cache
-from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -17,10 +16,10 @@ from predyn.dynamics import (
     frame_placement,
     frame_velocity,
 )
-from predyn.dynamics.reference_models import example_robot_urdf, joint_zoo_model
+from predyn.dynamics.reference_models import joint_zoo_model
 from predyn.errors import ModelError
+from tests.conftest import example_robot_model, human55_model
 
-HUMAN55 = Path(__file__).resolve().parents[1] / "models" / "human55.urdf"
 N_STATES = 20
 REFERENCES = {
     "local": pin.ReferenceFrame.LOCAL,
@@ -29,26 +28,11 @@ REFERENCES = {
 }
 
 
-def _talos() -> pin.Model:
-    try:
-        path = example_robot_urdf("talos_data/robots/talos_reduced.urdf")
-    except FileNotFoundError as exc:
-        pytest.skip(str(exc))
-    return pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
-
-
-def _human55() -> pin.Model:
-    if not HUMAN55.is_file():
-        pytest.skip(f"{HUMAN55} is missing (it is written by the skeleton work; the test runs "
-                    "once it exists)")
-    return pin.buildModelFromUrdf(str(HUMAN55))
-
-
 MODELS = {
     "sample_humanoid": pin.buildSampleModelHumanoidRandom,
-    "talos_free_flyer": _talos,
+    "talos_free_flyer": lambda: example_robot_model("talos_data/robots/talos_reduced.urdf"),
     "joint_zoo": joint_zoo_model,
-    "human55": _human55,
+    "human55": human55_model,
 }
 
 

@@ -8,7 +8,6 @@ models/human55.urdf. Each at 20 random states with random external forces.
 from __future__ import annotations
 
 from functools import cache
-from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -17,37 +16,22 @@ import pytest
 
 from predyn.dynamics import inverse_dynamics, inverse_dynamics_derivatives
 from predyn.dynamics.backend import pinocchio_casadi_available, resolve_backend
-from predyn.dynamics.reference_models import example_robot_urdf, joint_zoo_model
+from predyn.dynamics.reference_models import joint_zoo_model
 from predyn.errors import ModelError, UnsupportedJointError
+from tests.conftest import example_robot_model, human55_model
 
-HUMAN55 = Path(__file__).resolve().parents[1] / "models" / "human55.urdf"
 N_STATES = 20
 #: Joints whose motion subspace depends on q: pin.computeRNEADerivatives (4.1.0) leaves out
 #: dS/dq for them, so their columns are checked against finite differences of pin.rnea.
 VARYING_S = ("JointModelSphericalZYX", "JointModelUniversal", "JointModelComposite")
 
 
-def _example_robot(relative: str) -> pin.Model:
-    try:
-        path = example_robot_urdf(relative)
-    except FileNotFoundError as exc:
-        pytest.skip(str(exc))
-    return pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
-
-
-def _human55() -> pin.Model:
-    if not HUMAN55.is_file():
-        pytest.skip(f"{HUMAN55} is missing (it is written by the skeleton work; the test runs "
-                    "once it exists)")
-    return pin.buildModelFromUrdf(str(HUMAN55))
-
-
 MODELS = {
     "sample_humanoid": pin.buildSampleModelHumanoidRandom,
-    "human_free_flyer": lambda: _example_robot("human_description/robots/human.urdf"),
-    "talos_free_flyer": lambda: _example_robot("talos_data/robots/talos_reduced.urdf"),
+    "human_free_flyer": lambda: example_robot_model("human_description/robots/human.urdf"),
+    "talos_free_flyer": lambda: example_robot_model("talos_data/robots/talos_reduced.urdf"),
     "joint_zoo": joint_zoo_model,
-    "human55": _human55,
+    "human55": human55_model,
 }
 
 

@@ -37,3 +37,20 @@ def as_values(values: object, n: int, what: str) -> np.ndarray | None:
     if arr.shape != (n,):
         raise ValueError(f"{what} needs {n} values, got {arr.size}")
     return arr
+
+
+def impose_state_values(traj: SymbolicTrajectory, name: str,
+                        rows: list[tuple[str, object, object, np.ndarray]]) -> None:
+    """expr_i = value_i for every given (non-NaN) entry, scaled by the state's scale.
+
+    ``rows`` holds (label, values, expression, scale) for q and/or v.
+    """
+    for label, values, expr, scale in rows:
+        vals = as_values(values, traj.nv, f"{name} {label}")
+        if vals is None:
+            continue
+        idx = np.flatnonzero(~np.isnan(vals))
+        if idx.size:
+            traj.add_constraint(f"{name}_{label}",
+                                (expr[idx.tolist()] - vals[idx]) / scale[idx],
+                                lower=0.0, upper=0.0)

@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from predyn.task.constraints.base import Constraint, as_values
+from predyn.task.constraints.base import Constraint, impose_state_values
 
 if TYPE_CHECKING:
     from predyn.transcription.base import SymbolicTrajectory
@@ -29,18 +29,9 @@ class BoundaryCondition(Constraint):
 
     def impose(self, traj: SymbolicTrajectory) -> None:
         k = 0 if self.at == "start" else traj.n_points - 1
-        for label, values, expr, scale in (
+        impose_state_values(traj, f"bc_{self.at}", [
             ("q", self.q, traj.q[:, k], traj.q_scale),
-            ("v", self.v, traj.v[:, k], traj.v_scale),
-        ):
-            vals = as_values(values, traj.nv, f"boundary condition {label}")
-            if vals is None:
-                continue
-            idx = np.flatnonzero(~np.isnan(vals))
-            if idx.size:
-                traj.add_constraint(
-                    f"bc_{self.at}_{label}", (expr[idx.tolist()] - vals[idx]) / scale[idx],
-                    lower=0.0, upper=0.0)
+            ("v", self.v, traj.v[:, k], traj.v_scale)])
 
     def known_positions(self, final_time: float) -> list[tuple[float, np.ndarray]]:
         if self.q is None:

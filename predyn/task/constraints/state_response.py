@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from predyn.task.constraints.base import Constraint, as_values
+from predyn.task.constraints.base import Constraint, impose_state_values
 
 if TYPE_CHECKING:
     from predyn.transcription.base import SymbolicTrajectory
@@ -30,16 +30,8 @@ class StateResponse(Constraint):
 
     def impose(self, traj: SymbolicTrajectory) -> None:
         q_t, v_t = traj.state_at(self.time)
-        for label, values, expr, scale in (("q", self.q, q_t, traj.q_scale),
-                                           ("v", self.v, v_t, traj.v_scale)):
-            vals = as_values(values, traj.nv, f"state response {label}")
-            if vals is None:
-                continue
-            idx = np.flatnonzero(~np.isnan(vals))
-            if idx.size:
-                traj.add_constraint(
-                    f"state_response_{self.time:g}_{label}",
-                    (expr[idx.tolist()] - vals[idx]) / scale[idx], lower=0.0, upper=0.0)
+        impose_state_values(traj, f"state_response_{self.time:g}", [
+            ("q", self.q, q_t, traj.q_scale), ("v", self.v, v_t, traj.v_scale)])
 
     def known_positions(self, final_time: float) -> list[tuple[float, np.ndarray]]:
         return [] if self.q is None else [(self.time, self.q)]
