@@ -62,6 +62,24 @@ def per_call_pinocchio(fun, states, repeats: int) -> float:
     return (best_of(repeats, loop) - best_of(repeats, empty)) / len(states) * 1e6
 
 
+def binding_floor_us(n: int, repeats: int) -> tuple[float, float]:
+    """us per call of pin.rnea and computeRNEADerivatives on a 1-DOF model in the same loop.
+
+    The C++ work for one revolute joint is a few dozen ns, so this is (an upper bound of)
+    what the Python binding itself costs per call; subtracting it from a model's Pinocchio time
+    estimates Pinocchio's bare C++ time, which is the fair reference for our batched calls.
+    """
+    one = pin.Model()
+    jid = one.addJoint(0, pin.JointModelRY(), pin.SE3.Identity(), "j")
+    one.appendBodyToJoint(jid, pin.Inertia.Random(), pin.SE3.Identity())
+    data = one.createData()
+    states = [(np.array([x]), np.array([x]), np.array([x]))
+              for x in np.linspace(-1, 1, n)]
+    return (per_call_pinocchio(lambda q, v, a: pin.rnea(one, data, q, v, a), states, repeats),
+            per_call_pinocchio(lambda q, v, a: pin.computeRNEADerivatives(one, data, q, v, a),
+                               states, repeats))
+
+
 def bench_model(label: str, model: pin.Model, n: int, repeats: int) -> dict:
     rng = np.random.default_rng(0)
     states = [(pin.integrate(model, pin.neutral(model), rng.normal(size=model.nv)),
@@ -105,10 +123,17 @@ def bench_model(label: str, model: pin.Model, n: int, repeats: int) -> dict:
                                           states, repeats)
     r["pin_derivatives_us"] = per_call_pinocchio(
         lambda q, v, a: pin.computeRNEADerivatives(model, data, q, v, a), states, repeats)
-    r["rnea_ratio_vm"] = r["tau_vm_us"] / r["pin_rnea_us"]
-    r["rnea_ratio_compiled"] = r["tau_compiled_us"] / r["pin_rnea_us"]
-    r["jacobian_ratio_vm"] = r["jacobian_vm_us"] / r["pin_derivatives_us"]
-    r["jacobian_ratio_compiled"] = r["jacobian_compiled_us"] / r["pin_derivatives_us"]
+    floor_rnea, floor_der = binding_floor_us(n, repeats)
+    r["pin_binding_floor_us"] = floor_rnea
+    r["pin_rnea_cpp_us"] = max(r["pin_rnea_us"] - floor_rnea, 1e-3)
+    r["pin_derivatives_cpp_us"] = max(r["pin_derivatives_us"] - floor_der, 1e-3)
+    r["rnea_ratio_vm"] = r["tau_vm_us"] / r["pin_rnea_cpp_us"]
+    r["rnea_ratio_compiled"] = r["tau_compiled_us"] / r["pin_rnea_cpp_us"]
+    r["jacobian_ratio_vm"] = r["jacobian_vm_us"] / r["pin_derivatives_cpp_us"]
+    r["jacobian_ratio_compiled"] = r["jacobian_compiled_us"] / r["pin_derivatives_cpp_us"]
+    r["rnea_ratio_compiled_python_loop"] = r["tau_compiled_us"] / r["pin_rnea_us"]
+    r["jacobian_ratio_compiled_python_loop"] = (r["jacobian_compiled_us"]
+                                                / r["pin_derivatives_us"])
     return r
 
 
@@ -116,9 +141,10 @@ def print_table(results: list[dict], n: int, repeats: int) -> None:
     print(f"\nus per call, best of {repeats} runs over N={n} random states "
           "(OMP_NUM_THREADS=1)")
     print("  ours: fn.map(N, 'serial') in one call / N (CasADi VM, or compiled gcc -O1);")
-    print("  pinocchio: Python loop over the same N states minus an empty loop / N (so it")
-    print("  includes the binding's per-call overhead, as a Python caller pays it).")
-    head = f"{'':34s}" + "".join(f"{r['model']:>22s}" for r in results)
+    print("  pinocchio: Python loop over the same N states minus an empty loop / N; 'C++'")
+    print("  rows also subtract the binding's per-call cost (the same call on a 1-DOF model),")
+    print("  and the ratios compare against those C++ estimates.")
+    head = f"{'':38s}" + "".join(f"{r['model']:>22s}" for r in results)
     print(head)
     rows = [
         ("graph build, tau + analytic jac (s)", "graph_build_s", "{:.3f}"),
@@ -130,18 +156,20 @@ def print_table(results: list[dict], n: int, repeats: int) -> None:
         ("compile, cached (s)", "compile_s_cached", "{:.3f}"),
         ("tau  ours, VM", "tau_vm_us", "{:.2f}"),
         ("tau  ours, compiled", "tau_compiled_us", "{:.2f}"),
-        ("tau  pin.rnea", "pin_rnea_us", "{:.2f}"),
+        ("tau  pin.rnea (Python loop)", "pin_rnea_us", "{:.2f}"),
+        ("tau  pin.rnea (C++ estimate)", "pin_rnea_cpp_us", "{:.2f}"),
         ("jac  ours analytic, VM", "jacobian_vm_us", "{:.2f}"),
         ("jac  ours CasADi AD, VM", "jacobian_ad_vm_us", "{:.2f}"),
         ("jac  ours analytic, compiled", "jacobian_compiled_us", "{:.2f}"),
-        ("jac  pin.computeRNEADerivatives", "pin_derivatives_us", "{:.2f}"),
+        ("jac  pin.computeRNEADerivatives (loop)", "pin_derivatives_us", "{:.2f}"),
+        ("jac  pin.computeRNEADerivatives (C++)", "pin_derivatives_cpp_us", "{:.2f}"),
         ("ratio tau compiled / pin (<= 1.0)", "rnea_ratio_compiled", "{:.2f}"),
         ("ratio jac compiled / pin (<= 1.5)", "jacobian_ratio_compiled", "{:.2f}"),
         ("ratio tau VM / pin", "rnea_ratio_vm", "{:.2f}"),
         ("ratio jac VM / pin", "jacobian_ratio_vm", "{:.2f}"),
     ]
     for label, key, fmt in rows:
-        print(f"{label:34s}" + "".join(f"{fmt.format(r[key]):>22s}" for r in results))
+        print(f"{label:38s}" + "".join(f"{fmt.format(r[key]):>22s}" for r in results))
 
 
 def main() -> None:
