@@ -131,6 +131,9 @@ class IpoptSolver:
         expand = nlp.expandable if self.expand is None else self.expand
         opts = {"ipopt": ipopt, "print_time": False, "expand": expand,
                 "iteration_callback": progress}
+        hess_lag = nlp.info.get("hess_lag")
+        if hess_lag is not None and self.hessian == "exact":
+            opts["hess_lag"] = hess_lag  # a structured Hessian of the Lagrangian
         solver = ca.nlpsol("predyn", "ipopt", {"x": nlp.x, "f": nlp.f, "g": nlp.g}, opts)
         t0 = time.perf_counter()
         sol = solver(x0=nlp.x0, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg)

@@ -199,9 +199,15 @@ class HermiteSimpson(Transcription):
             same for force unknowns, like OpenSim Moco's default). ``"linear"`` removes the
             node/midpoint oscillation of algebraic unknowns that Simpson's 1-4-1 weights
             invite when many of them (contact forces) are weakly determined.
+        block_hessian: give IPOPT the Hessian of the Lagrangian assembled from per-point
+            Hessians of lambda^T ID(q, v, a) (one SX function, mapped over the points) plus
+            CasADi's Hessian of everything else. Same matrix, much cheaper for a large model:
+            CasADi's own colouring of the whole NLP pushes ~3 nv directions through every
+            point's RNEA.
     """
 
-    def __init__(self, nodes: int = 40, scaling: bool = True, midpoint_controls: str = "free"):
+    def __init__(self, nodes: int = 40, scaling: bool = True, midpoint_controls: str = "free",
+                 block_hessian: bool = False):
         if nodes < 1:
             raise ValueError("nodes must be >= 1")
         if midpoint_controls not in ("free", "linear"):
@@ -210,6 +216,7 @@ class HermiteSimpson(Transcription):
         self.nodes = nodes
         self.scaling = scaling
         self.midpoint_controls = midpoint_controls
+        self.block_hessian = block_hessian
 
     def mesh(self, problem: Problem) -> tuple[np.ndarray, np.ndarray]:
         """Point times t_j = c_j + d_j T of the 2N+1 collocation points.
@@ -259,6 +266,7 @@ class HermiteSimpson(Transcription):
             tau_full = tau_full + element.generalized_force(traj, traj.controls[element.name])
         idf = problem.dynamics.map(M)
         eom = idf(traj.q, traj.v, traj.a) - tau_full
+        eom_rest = -tau_full  # the EOM without the inverse dynamics (see block_hessian)
         eom_scale = self._eom_scale(problem, traj) if self.scaling else np.ones(traj.nv)
         traj.add_constraint("dynamics", eom / ca.DM(np.repeat(eom_scale[:, None], M, axis=1)),
                             lower=0.0, upper=0.0)
@@ -277,14 +285,25 @@ class HermiteSimpson(Transcription):
                                 (xm - (xk + x1) / 2 - h / 8 * (fk - f1)) / scm, lower=0, upper=0)
 
         if self.midpoint_controls == "linear":
-            pairs = [("tau", traj.tau, traj.tau_scale)] if traj.n_tau else []
-            pairs += [(e.name, traj.controls[e.name], e.control_scale() if self.scaling
-                       else np.ones(e.n_controls)) for e in problem.forces]
-            for label, u, sc in pairs:
-                scm = ca.DM(np.repeat(np.asarray(sc, float)[:, None], N, axis=1))
-                traj.add_constraint(f"midpoint_{label}",
-                                    (u[:, mids] - (u[:, nodes_k] + u[:, nodes_k1]) / 2) / scm,
-                                    lower=0, upper=0)
+            times = mesh_c + mesh_d * problem.horizon.guess
+            b = problem.bounds
+            pairs = [("tau", traj.tau, traj.tau_scale,
+                      np.repeat((b.tau_lower == b.tau_upper)[:, None], M, axis=1))] \
+                if traj.n_tau else []
+            for e in problem.forces:
+                lo, hi = e.control_bounds_at(times)
+                pairs.append((e.name, traj.controls[e.name], e.control_scale() if self.scaling
+                              else np.ones(e.n_controls), lo == hi))
+            for label, u, sc, fixed in pairs:
+                # Rows whose three unknowns are all fixed by their bounds are 0 = 0: left out
+                # (they would make the constraint Jacobian rank deficient).
+                keep = ~(fixed[:, nodes_k] & fixed[:, mids] & fixed[:, nodes_k1])
+                rows = (u[:, mids] - (u[:, nodes_k] + u[:, nodes_k1]) / 2) / ca.DM(
+                    np.repeat(np.asarray(sc, float)[:, None], N, axis=1))
+                idx = np.flatnonzero(keep.reshape(-1, order="F"))
+                if idx.size:
+                    traj.add_constraint(f"midpoint_{label}", ca.vec(rows)[idx.tolist()],
+                                        lower=0, upper=0)
         for element in problem.forces:
             element.impose(traj, traj.controls[element.name])
         for constraint in problem.constraints:
@@ -325,12 +344,59 @@ class HermiteSimpson(Transcription):
             out["t"] = mesh_c + mesh_d * T
             return out
 
+        hess_lag = None
+        if self.block_hessian and traj._cons and traj._cons[0][0] == "dynamics":
+            eom_div = ca.DM(np.repeat(eom_scale[:, None], M, axis=1))
+            g_rest = ca.vertcat(ca.vec(eom_rest / eom_div), *[c[1] for c in traj._cons[1:]])
+            hess_lag = self._hessian_function(problem, traj, x, f, g_rest, offsets, xscale,
+                                              eom_scale, groups["dynamics"])
         expandable = not any(problem.dynamics.is_a(kind) for kind in ("External",))
         return NLP(x=x, f=f, g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, x0=x0,
                    constraint_groups=groups, unpack=unpack, expandable=expandable,
                    info={"nodes": N, "points": M, "n_variables": int(x.shape[0]),
                          "n_constraints": int(g.shape[0]), "objective_nominal": nominal,
-                         "eom_scale_flat": np.tile(eom_scale, M)})
+                         "eom_scale_flat": np.tile(eom_scale, M), "hess_lag": hess_lag})
+
+    @staticmethod
+    def _hessian_function(problem: Problem, traj: _Builder, x: ca.MX, f: ca.MX, g_rest: ca.MX,
+                          offsets: dict, xscale: np.ndarray, eom_scale: np.ndarray,
+                          dyn: slice) -> ca.Function:
+        """hess_lag(x, p, lam_f, lam_g) -> triu(H), assembled by blocks (see ``block_hessian``).
+
+        H = hess(lam_f f + lam_g^T g_rest) + sum_j P_j^T D_j H_j D_j P_j, where H_j is the
+        Hessian of (lam_j / s)^T ID(q_j, v_j, a_j) in physical units, D_j the variable scales
+        of (q_j, v_j, a_j) and P_j their positions in x.
+        """
+        sk = problem.skeleton
+        nq, nv, M = sk.nq, sk.nv, traj.n_points
+        zq, zv, za = ca.SX.sym("q", nq), ca.SX.sym("v", nv), ca.SX.sym("a", nv)
+        lam = ca.SX.sym("lam", nv)
+        z = ca.vertcat(zq, zv, za)
+        Hz = ca.hessian(ca.dot(lam, problem.dynamics(zq, zv, za)), z)[0]
+        hfun = ca.Function("id_hessian", [z, lam], [Hz])
+        nz = nq + 2 * nv
+        lam_f = ca.MX.sym("lam_f")
+        lam_g = ca.MX.sym("lam_g", g_rest.shape[0])
+        p = ca.MX.sym("p", 0)
+        H_rest = ca.hessian(lam_f * f + ca.dot(lam_g, g_rest), x)[0]
+        Z = ca.vertcat(traj.q, traj.v, traj.a)
+        LAM = ca.reshape(lam_g[dyn], nv, M) / ca.DM(np.repeat(eom_scale[:, None], M, axis=1))
+        blocks = ca.horzsplit(hfun.map(M)(Z, LAM), nz)
+        rows, scale = [], []
+        for j in range(M):
+            for name, n in (("q", nq), ("v", nv), ("a", nv)):
+                start, _ = offsets[name]
+                idx = start + j * n + np.arange(n)
+                rows.extend(idx.tolist())
+                scale.extend(xscale[idx].tolist())
+        nx = x.shape[0]
+        P = ca.DM(ca.Sparsity.triplet(nx, nz * M, rows, list(range(nz * M))),
+                  np.ones(nz * M))
+        D = ca.DM(ca.Sparsity.diag(nz * M), np.asarray(scale))
+        B = ca.diagcat(*blocks)
+        H = H_rest + ca.mtimes(ca.mtimes(P, ca.mtimes(ca.mtimes(D, B), D)), P.T)
+        return ca.Function("hess_lag", [x, p, lam_f, lam_g], [ca.triu(H)],
+                           ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
 
     @staticmethod
     def _eom_scale(problem: Problem, traj: _Builder) -> np.ndarray:

@@ -1,0 +1,22 @@
+# One step of normal walking with the 55-DOF digital human (predictive dynamics, Xiang et al.).
+# Available information: subject, speed and step length, the contact schedule's event
+# fractions (Perry: heel strike 0 %, foot flat 8 %, heel off 31 %, toe off 60 % of the cycle,
+# so each double support is 10 % of the cycle), friction. Everything else is predicted.
+task: walk
+name: normal walking, 1.3 m/s
+model: ../models/human55.urdf
+subject: {stature: 1.75, mass: 75.0}
+speed: 1.3          # m/s (preferred speed of adults: 1.2-1.4 m/s)
+step_length: 0.68   # m (Murray et al.: women 0.66 m, men 0.79 m)
+contact:
+  mu: 0.8
+  heel_points: [heel]
+  forefoot_points: [met1, met5, toe]
+  schedule: {foot_flat: 0.08, heel_off: 0.31, toe_off: 0.60}
+  clearance: 0.015
+measure: effort     # integral of sum (tau_i / tau_max_i)^2
+# 12 intervals (44 ms each): the 55-DOF cost per iteration grows with the mesh (docs/walking.md).
+transcription: {nodes: 12}
+# initial_guess: sagittal solves the walk on the sagittal model first (a few seconds) and starts
+# from its motion (in our runs the kinematic pattern alone stalled at 20 intervals).
+solver: {tolerance: 1.0e-4, max_iterations: 3000, hessian: exact, initial_guess: sagittal}

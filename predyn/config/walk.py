@@ -1,0 +1,150 @@
+"""Schema of a walking prediction (``task: walk``): one step of steady, symmetric gait.
+
+Only what is available information goes here: the subject, the walking speed and step length
+(or either with the step time), the contact schedule's event fractions, carried loads. Every
+value is checked against what people do (adults walk at ~0.5-2.0 m/s, preferred 1.2-1.4 m/s,
+steps of 0.4-1.0 m); anything else is a :class:`~predyn.errors.ConfigError` naming the key.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from predyn.config.loader import register_schema
+from predyn.config.trajectory import PositiveFloat, Strict
+
+#: Plausible walking (beyond ~2.5 m/s people run; below 0.3 m/s they shuffle).
+SPEED_RANGE = (0.3, 2.5)  # m/s
+STEP_LENGTH_RANGE = (0.2, 1.2)  # m
+STEP_TIME_RANGE = (0.25, 1.5)  # s
+DEFAULT_SPEED = 1.3  # m/s
+DEFAULT_STEP_LENGTH = 0.68  # m (Murray et al.: women 0.66 m, men 0.79 m)
+
+
+class GeneratedModel(Strict):
+    """Regenerate the model for the subject's stature and mass."""
+
+    kind: Literal["human55", "sagittal"]
+
+
+class SubjectConfig(Strict):
+    stature: Annotated[float, Field(ge=1.0, le=2.5)] = 1.75  # m
+    mass: Annotated[float, Field(ge=20.0, le=250.0)] = 75.0  # kg
+
+
+class ScheduleConfig(Strict):
+    """Contact events as fractions of the gait cycle from heel strike of the same foot."""
+
+    foot_flat: Annotated[float, Field(ge=0.0, lt=0.5)] = 0.08
+    heel_off: Annotated[float, Field(gt=0.0, lt=0.5)] = 0.31
+    toe_off: Annotated[float, Field(gt=0.5, lt=0.75)] = 0.60
+
+    @model_validator(mode="after")
+    def _order(self) -> ScheduleConfig:
+        if not self.foot_flat < self.heel_off:
+            raise ValueError(f"foot_flat ({self.foot_flat}) < heel_off ({self.heel_off})")
+        return self
+
+
+class ContactConfig(Strict):
+    mu: Annotated[float, Field(gt=0.0, le=2.0)] = 0.8
+    #: contact frames per foot without the side prefix (``left_heel``, ``right_heel``, ...)
+    heel_points: list[str] = ["heel"]
+    forefoot_points: list[str] = ["met1", "met5", "toe"]
+    schedule: ScheduleConfig = ScheduleConfig()
+    #: minimum height of the swing foot's points in mid-swing (m)
+    clearance: Annotated[float, Field(ge=0.0, le=0.1)] = 0.015
+    #: weight of the contact-force regularization next to the effort (see ContactForceSquare)
+    force_regularization: Annotated[float, Field(ge=0.0)] = 1e-2
+
+
+class LoadConfig(Strict):
+    segment: str
+    mass: PositiveFloat  # kg
+    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)  # m, segment frame
+
+
+class WalkMeasureConfig(Strict):
+    """``effort``: sum (tau_i / tau_max_i)^2 integrated; ``torque-square``: sum tau_i^2."""
+
+    kind: Literal["effort", "torque-square"] = "effort"
+    joint_weights: dict[str, Annotated[float, Field(ge=0)]] | None = None
+
+
+class WalkTranscriptionConfig(Strict):
+    method: Literal["hermite-simpson"] = "hermite-simpson"
+    nodes: Annotated[int, Field(ge=4, le=200)] = 20
+    #: tau and contact forces at interval midpoints: "linear" (mean of the nodes) or "free"
+    midpoint_controls: Literal["free", "linear"] = "linear"
+    #: assemble the exact Hessian from per-point inverse-dynamics Hessians (see HermiteSimpson)
+    block_hessian: bool = True
+
+
+class WalkSolverConfig(Strict):
+    tolerance: PositiveFloat = 1e-6
+    max_iterations: Annotated[int, Field(ge=1)] = 1000
+    hessian: Literal["exact", "limited-memory"] = "exact"
+    progress_every: Annotated[int, Field(ge=0)] = 10
+    #: joint acceleration bound (rad/s^2 and m/s^2), see docs/walking.md
+    acceleration_limit: PositiveFloat = 200.0
+    #: "pattern": the kinematic gait pattern; "sagittal": solve the walk on the sagittal
+    #: model first (from the pattern) and start from its motion (see docs/walking.md)
+    initial_guess: Literal["pattern", "sagittal"] = "pattern"
+
+
+@register_schema("walk")
+class WalkConfig(Strict):
+    task: Literal["walk"]
+    name: str | None = None
+    model: str | GeneratedModel = "../models/human55.urdf"
+    subject: SubjectConfig = SubjectConfig()
+    speed: PositiveFloat | None = None  # m/s
+    step_length: PositiveFloat | None = None  # m
+    step_time: PositiveFloat | None = None  # s
+    leading: Literal["left", "right"] = "right"
+    contact: ContactConfig = ContactConfig()
+    loads: list[LoadConfig] = []
+    measure: Literal["effort", "torque-square"] | WalkMeasureConfig = "effort"
+    transcription: WalkTranscriptionConfig = WalkTranscriptionConfig()
+    solver: WalkSolverConfig = WalkSolverConfig()
+
+    def gait(self) -> tuple[float, float, float]:
+        """(speed m/s, step length m, step time s) from the two given (defaults fill in)."""
+        v, L, T = self.speed, self.step_length, self.step_time
+        if T is None:
+            v = DEFAULT_SPEED if v is None else v
+            L = DEFAULT_STEP_LENGTH if L is None else L
+            return v, L, L / v
+        if v is not None and L is None:
+            return v, v * T, T
+        L = DEFAULT_STEP_LENGTH if L is None else L
+        return L / T, L, T
+
+    def semantic_errors(self) -> list[tuple[str, str]]:
+        errors = []
+        if None not in (self.speed, self.step_length, self.step_time):
+            errors.append(("step_time", "give two of speed, step_length, step_time, not all "
+                                        "three"))
+            return errors
+        v, L, T = self.gait()
+        for key, x, (lo, hi), unit, what in (
+                ("speed", v, SPEED_RANGE, "m/s", "people walk at 0.5-2.0 m/s, preferred "
+                                                "1.2-1.4 m/s; above ~2.5 m/s they run"),
+                ("step_length", L, STEP_LENGTH_RANGE, "m", "adult steps are ~0.4-1.0 m "
+                                                         "(Murray: 0.66-0.79 m)"),
+                ("step_time", T, STEP_TIME_RANGE, "s", "adults take ~90-135 steps/min, "
+                                                     "i.e. 0.45-0.65 s per step")):
+            if not lo <= x <= hi:
+                given = key if getattr(self, key) is not None else (
+                    "speed" if self.speed is not None else "step_length")
+                errors.append((given, f"expected a walking {key.replace('_', ' ')} in "
+                                      f"[{lo}, {hi}] {unit} ({what}), got {x:.3g} {unit}"))
+                break
+        return errors
+
+    def measure_config(self) -> WalkMeasureConfig:
+        if isinstance(self.measure, str):
+            return WalkMeasureConfig(kind=self.measure)
+        return self.measure

@@ -1,0 +1,604 @@
+r"""Predict one step of walking (``task: walk``): build, solve, reconstruct the cycle, write.
+
+The NLP (Xiang et al. 2010's predictive dynamics, Hermite-Simpson collocation):
+
+    min  \int_0^T \sum_i (tau_i / tau_max,i)^2 dt  (+ a small contact-force regularization)
+    over q, qdot, qddot (all DOF), tau (actuated DOF), f_p (3-D force per foot contact point)
+    s.t. ID(q, qdot, qddot) = B tau + \sum_p J_p(q)^T f_p     at every collocation point
+         contact schedule: ground, no slip, friction, clearance   (predyn.task.contact)
+         q(T) = mirror(q(0)) + L e_x, qdot(T) = mirror(qdot(0))  (predyn.task.symmetry)
+         pelvis_tx(0) = 0; joint ranges, torque, speed and acceleration bounds.
+
+T = L / v is fixed by the declared speed v and step length L. The step starts at heel strike
+of the leading foot and ends at heel strike of the other one.
+
+Initial guess (deterministic; see :func:`kinematic_guess`): a kinematic gait pattern, torques
+from inverse dynamics under the scheduled share of body weight on the loaded points.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TextIO
+
+import numpy as np
+
+from predyn.atomic import atomic_write_text
+from predyn.config.loader import config_path
+from predyn.config.walk import WalkConfig
+from predyn.errors import ConfigError, InputError
+from predyn.skeleton import Skeleton
+from predyn.solution import Solution
+from predyn.solve import IpoptSolver
+from predyn.study import Study
+from predyn.task import BoundaryCondition, Bounds, Horizon, Problem, TorqueSquare, WeightedSum
+from predyn.task.contact import (
+    GRAVITY,
+    ContactForceSquare,
+    ContactPoint,
+    FootContact,
+    GaitSchedule,
+)
+from predyn.task.loads import PointLoad, add_loads
+from predyn.task.symmetry import MirrorSymmetry, full_cycle, mirror_map, twin_name
+from predyn.transcription import HermiteSimpson
+from predyn.transcription.hermite_simpson import interpolate_quadratic
+
+SIDES = ("left", "right")
+#: Vertical force (fraction of body weight) above which a foot counts as on the ground.
+LOADED_THRESHOLD_BW = 0.01
+#: Points per interval of the fine grid used for checks between collocation points.
+FINE = 10
+
+
+@dataclass
+class WalkPrediction:
+    """A walk config made into a study, with what the post-processing needs."""
+
+    config: WalkConfig
+    skeleton: Skeleton
+    problem: Problem
+    study: Study
+    contact: FootContact
+    symmetry: MirrorSymmetry
+    mirror: object
+    speed: float
+    step_length: float
+    step_time: float
+    body_weight: float  # N (subject with model mass, without carried loads)
+
+    @property
+    def forward_dof(self) -> int:
+        return self.symmetry.forward_dof
+
+
+# -- building -------------------------------------------------------------------------------
+def load_skeleton(cfg: WalkConfig, out: Path | None) -> Skeleton:
+    """The model: a URDF file relative to the config, or regenerated for the subject."""
+    file = str(config_path(cfg))
+    if isinstance(cfg.model, str):
+        path = (config_path(cfg).parent / cfg.model).resolve()
+    else:
+        from predyn.skeleton import human55
+
+        build = human55.build_human55 if cfg.model.kind == "human55" else human55.build_sagittal
+        text = build(cfg.subject.stature, cfg.subject.mass)
+        folder = Path(out) if out is not None else Path.cwd()
+        path = folder.resolve() / f"{cfg.model.kind}.urdf"
+        atomic_write_text(path, text)
+    try:
+        return Skeleton.from_urdf(path)
+    except InputError as exc:
+        raise ConfigError(f"{exc.detail} ({path})", file=file, key="model") from None
+
+
+def build(cfg: WalkConfig, out: Path | None = None,
+          log: TextIO | None = sys.stdout) -> WalkPrediction:
+    """Assemble the problem and the study of a walk config (see the module docstring)."""
+    file = str(config_path(cfg))
+    skeleton = load_skeleton(cfg, out)
+    model = skeleton.model
+    names = skeleton.dof_names
+    if not skeleton.is_euclidean:
+        raise ConfigError("the walk needs a model with q in R^nv (no free-flyer)", file=file,
+                          key="model")
+    body_weight = skeleton.total_mass * GRAVITY
+    for key in ("pelvis_tx",):
+        if key not in names:
+            raise ConfigError(f"model has no DOF {key!r}", file=file, key="model")
+
+    loads = []
+    for i, ld in enumerate(cfg.loads):
+        loads.append(PointLoad(ld.segment, ld.mass, tuple(ld.offset)))
+        if not model.existFrame(ld.segment):
+            raise ConfigError(f"model has no segment {ld.segment!r}", file=file,
+                              key=f"loads.{i}.segment")
+    add_loads(skeleton, loads)
+
+    points = []
+    for kind, key, names_ in (("heel", "contact.heel_points", cfg.contact.heel_points),
+                              ("forefoot", "contact.forefoot_points",
+                               cfg.contact.forefoot_points)):
+        for side in SIDES:
+            for n in names_:
+                frame = f"{side}_{n}"
+                if not model.existFrame(frame):
+                    raise ConfigError(f"model has no contact frame {frame!r}", file=file,
+                                      key=key)
+                points.append(ContactPoint(frame, side, kind))
+    if not cfg.contact.heel_points or not cfg.contact.forefoot_points:
+        raise ConfigError("expected at least one point", file=file,
+                          key="contact.heel_points" if not cfg.contact.heel_points
+                          else "contact.forefoot_points")
+    sc = cfg.contact.schedule
+    schedule = GaitSchedule(sc.foot_flat, sc.heel_off, sc.toe_off)
+    contact = FootContact(skeleton, points, schedule, leading=cfg.leading, mu=cfg.contact.mu,
+                          clearance=cfg.contact.clearance, mirrored_end=True)
+
+    speed, step_length, step_time = cfg.gait()
+    try:
+        mirror = mirror_map(skeleton)
+    except ValueError as exc:
+        raise ConfigError(f"model is not left-right symmetric: {exc}", file=file,
+                          key="model") from None
+    tx = names.index("pelvis_tx")
+    symmetry = MirrorSymmetry(mirror, tx, step_length)
+    q_start = np.full(skeleton.nq, np.nan)
+    q_start[tx] = 0.0
+    constraints = [symmetry, BoundaryCondition("start", q=q_start)]
+
+    actuated = np.flatnonzero(np.isfinite(skeleton.effort_limits))
+    bounds = Bounds.from_skeleton(skeleton, actuated,
+                                  acceleration_limit=cfg.solver.acceleration_limit)
+    mc = cfg.measure_config()
+    weights = None
+    if mc.joint_weights is not None:
+        act_names = [names[i] for i in actuated]
+        weights = np.ones(len(actuated))
+        for joint, p in mc.joint_weights.items():
+            if joint not in act_names:
+                raise ConfigError(f"model has no actuated joint {joint!r}", file=file,
+                                  key="measure.joint_weights")
+            weights[act_names.index(joint)] = p
+    effort = TorqueSquare(weights=weights, normalize=mc.kind == "effort")
+    measure = effort
+    if cfg.contact.force_regularization > 0:
+        measure = WeightedSum([(1.0, effort),
+                               (cfg.contact.force_regularization, ContactForceSquare(contact))])
+    problem = Problem(skeleton, Horizon.fixed(step_time), measure, constraints,
+                      forces=[contact], actuated=actuated, bounds=bounds)
+    s = cfg.solver
+    study = Study(problem, HermiteSimpson(cfg.transcription.nodes,
+                                          midpoint_controls=cfg.transcription.midpoint_controls,
+                                          block_hessian=cfg.transcription.block_hessian),
+                  IpoptSolver(tolerance=s.tolerance, max_iterations=s.max_iterations,
+                              hessian=s.hessian, progress_every=s.progress_every if log else 0,
+                              # with the block Hessian, expanding f and g to SX costs more
+                              # set-up time than it saves in evaluations
+                              expand=False if cfg.transcription.block_hessian else None),
+                  log=log)
+    return WalkPrediction(cfg, skeleton, problem, study, contact, symmetry, mirror, speed,
+                          step_length, step_time, body_weight)
+
+
+# -- initial guess --------------------------------------------------------------------------
+def _bump(phase: np.ndarray, centre: float, width: float) -> np.ndarray:
+    d = (phase - centre + 0.5) % 1.0 - 0.5  # periodic distance
+    return np.exp(-(d / width) ** 2)
+
+
+def gait_pattern(phase: np.ndarray) -> dict[str, np.ndarray]:
+    """Sagittal joint angles (rad) of one leg over its gait cycle phase (0 = heel strike).
+
+    A smooth caricature of normal gait (shapes after Winter 2009): hip flexion
+    10 + 20 cos(2 pi (phase - 0.88)) deg (+30 late swing, -10 at terminal stance); knee
+    flexion 5 deg + a 13 deg loading bump at 15 % + a 55 deg swing bump at 72 %; ankle
+    dorsiflexion -5 deg at 5 %, +10 deg at 42 %, -18 deg at 62 %; toe dorsiflexion 25 deg at
+    55 %. Used only as the starting point of the optimization.
+    """
+    p = np.asarray(phase, dtype=float) % 1.0
+    deg = np.radians
+    return {
+        "hip_flexion": deg(10 + 20 * np.cos(2 * np.pi * (p - 0.88))),
+        "knee_flexion": deg(5 + 13 * _bump(p, 0.15, 0.07) + 55 * _bump(p, 0.72, 0.11)),
+        "ankle_flexion": deg(-5 * _bump(p, 0.05, 0.04) + 10 * _bump(p, 0.42, 0.12)
+                             - 18 * _bump(p, 0.62, 0.06)),
+        "toe_flexion": deg(25 * _bump(p, 0.55, 0.06)),
+    }
+
+
+def kinematic_guess(pred: WalkPrediction):  # noqa: ANN201 - a GuessProvider
+    """The deterministic initial guess (documented in docs/walking.md).
+
+    q(t): each leg follows :func:`gait_pattern` at its phase (leading leg phase t / 2T,
+    the other 0.5 + t / 2T); pelvis_tx = v t; pelvis_tz puts the lowest contact point on the
+    ground; every other DOF 0. qdot, qddot by central differences of q(t). Contact forces: the
+    body weight shared between the feet by the schedule (linear hand-over during double
+    support), evenly among each foot's loaded points, vertical. tau = ID(q, qdot, qddot) -
+    sum_p J_p^T f_p on the actuated DOF, clipped to the torque bounds.
+    """
+    sk, contact, problem = pred.skeleton, pred.contact, pred.problem
+    names = sk.dof_names
+    T, v = pred.step_time, pred.speed
+    lead = pred.config.leading
+    idx = {n: i for i, n in enumerate(names)}
+    tz = idx.get("pelvis_tz")
+    b = problem.bounds
+
+    def q_at(times: np.ndarray) -> np.ndarray:
+        q = np.zeros((sk.nq, times.size))
+        for side in SIDES:
+            phase = (0.0 if side == lead else 0.5) + times / (2 * T)
+            for joint, angle in gait_pattern(phase).items():
+                if f"{side}_{joint}" in idx:
+                    q[idx[f"{side}_{joint}"]] = angle
+        q[idx["pelvis_tx"]] = v * times
+        q = np.clip(q, b.q_lower[:, None], b.q_upper[:, None])
+        if tz is not None:
+            x = np.asarray(contact.positions.map(times.size)(q))  # (3, P*M)
+            zmin = x[2].reshape(times.size, -1).min(axis=1)
+            q[tz] -= zmin
+        return q
+
+    body_weight = sk.total_mass * GRAVITY
+    ds = 2 * contact.schedule.double_support  # fraction of the step
+
+    def provider(times: np.ndarray) -> dict[str, np.ndarray]:
+        times = np.asarray(times, dtype=float)
+        h = 1e-4 * T
+        q, qp, qm = q_at(times), q_at(times + h), q_at(times - h)
+        qd = (qp - qm) / (2 * h)
+        qdd = (qp - 2 * q + qm) / h**2
+        qd = np.clip(qd, b.v_lower[:, None], b.v_upper[:, None])
+        qdd = np.clip(qdd, b.a_lower[:, None], b.a_upper[:, None])
+        M = times.size
+        loaded = contact.loaded(M)
+        s = times / T
+        share = {lead: np.clip(s / ds, 0.0, 1.0)}
+        share[[x for x in SIDES if x != lead][0]] = 1.0 - share[lead]
+        F = np.zeros((contact.n_controls, M))
+        for side in SIDES:
+            ids = contact.side_indices(side)
+            n_on = loaded[ids].sum(axis=0)
+            for i in ids:
+                F[3 * i + 2] = np.where(loaded[i], share[side] * body_weight
+                                        / np.maximum(n_on, 1), 0.0)
+        return complete_guess(pred, q, qd, qdd, F)
+
+    return provider
+
+
+def complete_guess(pred: WalkPrediction, q: np.ndarray, v: np.ndarray, a: np.ndarray,
+                   F: np.ndarray) -> dict[str, np.ndarray]:
+    """Clip a motion to the bounds and add tau = ID(q, v, a) - sum_p J_p^T f_p (clipped)."""
+    problem, contact = pred.problem, pred.contact
+    b = problem.bounds
+    M = q.shape[1]
+    q = np.clip(q, b.q_lower[:, None], b.q_upper[:, None])
+    v = np.clip(v, b.v_lower[:, None], b.v_upper[:, None])
+    a = np.clip(a, b.a_lower[:, None], b.a_upper[:, None])
+    tau_id = np.asarray(problem.dynamics.map(M)(q, v, a))
+    Q = np.asarray(contact.generalized.map(M)(q, F))
+    tau = np.clip((tau_id - Q)[problem.actuated], b.tau_lower[:, None], b.tau_upper[:, None])
+    return {"q": q, "v": v, "a": a, "tau": tau, contact.name: F}
+
+
+def sagittal_stage_config(cfg: WalkConfig, pred: WalkPrediction) -> WalkConfig:
+    """The same walk on the sagittal model (first stage of ``initial_guess: sagittal``).
+
+    Its rigid foot pivots on the rearmost forefoot points (the metatarsal heads): forefoot
+    points further forward (the toe tip) are left out. Loads on segments the sagittal model
+    lacks are left out too (its trunk is one lumped segment).
+    """
+    x0 = np.asarray(pred.contact.positions(np.zeros(pred.skeleton.nq)))
+    fore = [(n, x0[0, [p.frame for p in pred.contact.points].index(f"{SIDES[0]}_{n}")])
+            for n in cfg.contact.forefoot_points]
+    xmin = min(x for _, x in fore)
+    keep = [n for n, x in fore if x <= xmin + 1e-3]
+    from predyn.config.walk import GeneratedModel
+
+    data = cfg.model_dump()
+    data["model"] = GeneratedModel(kind="sagittal")
+    data["contact"]["forefoot_points"] = keep
+    data["loads"] = [ld for ld in data["loads"] if ld["segment"] in ("pelvis", "torso")]
+    data["solver"]["initial_guess"] = "pattern"
+    data["name"] = f"{cfg.name or 'walk'} (sagittal stage)"
+    stage = WalkConfig.model_validate(data)
+    stage._source = config_path(cfg)
+    return stage
+
+
+def guess_from(pred: WalkPrediction, other: Solution):  # noqa: ANN201 - a GuessProvider
+    """A guess for ``pred`` from another model's solution: DOF and contact points by name.
+
+    DOF the other model lacks are 0; forces of points it lacks are 0; tau by inverse
+    dynamics of this model (:func:`complete_guess`).
+    """
+    names = pred.skeleton.dof_names
+    rows = [(i, other.dof_names.index(n)) for i, n in enumerate(names) if n in other.dof_names]
+    other_frames = _control_frames(other)
+    frames = [p.frame for p in pred.contact.points]
+
+    def provider(times: np.ndarray) -> dict[str, np.ndarray]:
+        s = other.sample(np.asarray(times, dtype=float))
+        M = len(times)
+        q, v, a = (np.zeros((len(names), M)) for _ in range(3))
+        for i, k in rows:
+            q[i], v[i], a[i] = s["q"][k], s["v"][k], s["a"][k]
+        F = np.zeros((pred.contact.n_controls, M))
+        u = s.get(pred.contact.name)
+        if u is not None:
+            for i, f in enumerate(frames):
+                if f in other_frames:
+                    j = other_frames.index(f)
+                    F[3 * i:3 * i + 3] = u[3 * j:3 * j + 3]
+        return complete_guess(pred, q, v, a, F)
+
+    return provider
+
+
+def _control_frames(sol: Solution) -> list[str]:
+    """Frame names of a walk solution's contact points, in control order."""
+    return list(sol.summary.get("contact_frames", []))
+
+
+# -- post-processing ------------------------------------------------------------------------
+def control_mirror(pred: WalkPrediction):  # noqa: ANN201
+    """Mirror of the contact forces: each point takes its twin's force, f_y changes sign."""
+    frames = [p.frame for p in pred.contact.points]
+    src = [frames.index(twin_name(f)) for f in frames]
+
+    def mirror(name: str, u: np.ndarray) -> np.ndarray:
+        out = np.empty_like(u)
+        for k, j in enumerate(src):
+            out[3 * k:3 * k + 3] = u[3 * j:3 * j + 3] * np.array([1.0, -1.0, 1.0])[:, None]
+        return out
+
+    return mirror
+
+
+def add_foot_extras(pred: WalkPrediction, sol: Solution) -> dict[str, dict[str, np.ndarray]]:
+    """Put ``grf_<side>`` and ``cop_<side>`` (3, M) into ``sol.extras``; return the wrench."""
+    wrench = pred.contact.foot_wrench(sol.q, sol.controls[pred.contact.name])
+    x0 = np.asarray(pred.contact.positions(np.zeros(pred.skeleton.nq)))
+    for side, w in wrench.items():
+        sol.extras[f"grf_{side}"] = w["grf"]
+        sol.extras[f"cop_{side}"] = w["cop"]
+        # CoP in sole coordinates (m): relative to the foot's first forefoot point (on the
+        # ground from foot flat to toe off), moved to where that point is at q = 0.
+        ids = pred.contact.side_indices(side)
+        ref = next((k for k, i in enumerate(ids) if pred.contact.points[i].kind == "forefoot"),
+                   0)
+        shift = x0[:, ids[ref]][:, None] - w["points"][:, :, ref]
+        shift[2] = 0.0
+        sol.extras[f"cop_{side}_sole"] = w["cop"] + shift
+    return wrench
+
+
+def _inside(point: np.ndarray, polygon: np.ndarray, tol: float = 1e-6) -> bool:
+    """Is the 2-D point in the convex hull of the polygon's vertices (or on its segment)?"""
+    from scipy.spatial import ConvexHull, QhullError
+
+    pts = np.unique(np.round(polygon, 9), axis=0)
+    if len(pts) == 1:
+        return bool(np.linalg.norm(point - pts[0]) <= 1e-4)
+    try:
+        hull = ConvexHull(pts)
+    except QhullError:  # collinear: a segment
+        d = pts[-1] - pts[0]
+        t = np.dot(pts - pts[0], d) / np.dot(d, d)
+        a, b = pts[0] + t.min() * d, pts[0] + t.max() * d
+        seg = b - a
+        s = np.clip(np.dot(point - a, seg) / np.dot(seg, seg), 0.0, 1.0)
+        return bool(np.linalg.norm(point - (a + s * seg)) <= 1e-4)
+    return bool(np.all(hull.equations[:, :2] @ point + hull.equations[:, 2] <= tol))
+
+
+def cop_inside(wrench: dict[str, dict[str, np.ndarray]], loaded_tol: float) -> bool:
+    """True when every foot's CoP lies in the support polygon of its loaded points."""
+    for w in wrench.values():
+        fz, pts, cop = w["fz"], w["points"], w["cop"]
+        for j in range(cop.shape[1]):
+            on = fz[:, j] > loaded_tol
+            if not on.any() or np.isnan(cop[0, j]):
+                continue
+            if not _inside(cop[:2, j], pts[:2, j, :][:, on].T):
+                return False
+    return True
+
+
+def _peaks(t: np.ndarray, y: np.ndarray, prominence: float) -> list[float]:
+    from scipy.signal import find_peaks
+
+    idx, _ = find_peaks(np.concatenate([[0.0], y, [0.0]]), prominence=prominence)
+    return [float(y[i - 1]) for i in idx]
+
+
+def cycle_loaded(pred: WalkPrediction, n_points: int) -> np.ndarray:
+    """(P, n_points) scheduled contact over the cycle: the step's, then its mirror's."""
+    m = (n_points + 1) // 2
+    step = pred.contact.loaded(m)
+    frames = [p.frame for p in pred.contact.points]
+    twin = step[[frames.index(twin_name(f)) for f in frames]]
+    return np.concatenate([step, twin[:, 1:]], axis=1)
+
+
+def revolute_dofs(sk: Skeleton) -> list[int]:
+    """Velocity indices of the rotational DOF (everything but prismatic joints)."""
+    out = []
+    for jid in range(1, sk.model.njoints):
+        j = sk.model.joints[jid]
+        if "Prismatic" not in j.shortname() and not j.shortname().startswith("JointModelP"):
+            out.extend(range(j.idx_v, j.idx_v + j.nv))
+    return out
+
+
+def _max_slip(x: np.ndarray, loaded: np.ndarray) -> float:
+    """Largest horizontal drift (m) of a point from where its contact began, (3, n, P) x."""
+    worst = 0.0
+    for i in range(loaded.shape[0]):
+        idx = np.flatnonzero(loaded[i])
+        if idx.size == 0:
+            continue
+        for run in np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1):
+            xy = x[:2, run, i]
+            worst = max(worst, float(np.max(np.hypot(*(xy - xy[:, :1])))))
+    return worst
+
+
+def summarize(pred: WalkPrediction, step: Solution, cycle: Solution,
+              wall_time: float) -> dict[str, object]:
+    """Gait figures of the step and its cycle (see docs/walking.md for the definitions)."""
+    sk, contact = pred.skeleton, pred.contact
+    names = sk.dof_names
+    T = pred.step_time
+    BW = pred.body_weight
+    # Fine grid over the cycle: motion between collocation points as the NLP saw it.
+    n_int = (cycle.t.size - 1) // 2
+    tf = np.linspace(0.0, cycle.final_time, FINE * n_int + 1)
+    s = cycle.sample(tf)
+    u = s[contact.name]
+    wf = contact.foot_wrench(s["q"], u)
+    x = contact.positions_at(s["q"])
+    xd = contact.velocities_at(s["q"], s["v"])
+    lead_side = pred.config.leading
+    fz_lead = wf[lead_side]["grf"][2] / BW
+    on = {side: wf[side]["grf"][2] / BW > LOADED_THRESHOLD_BW for side in wf}
+    both = np.logical_and(*[on[side] for side in SIDES])
+    # Scheduled contact on the fine grid: inside intervals loaded at both ends and midpoint.
+    mask = cycle_loaded(pred, cycle.t.size)
+    k = np.clip(np.searchsorted(cycle.t[::2], tf, side="right") - 1, 0, n_int - 1)
+    loaded_pts = mask[:, 2 * k] & mask[:, 2 * k + 1] & mask[:, 2 * k + 2]  # (P, n)
+    slip = np.hypot(xd[0], xd[1]).T  # (P, n)
+    revolute = revolute_dofs(sk)
+    ft = np.hypot(u[0::3], u[1::3])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.where(u[2::3] > 1.0, ft / u[2::3], 0.0)
+    wc = contact.foot_wrench(cycle.q, cycle.controls[contact.name])
+    summary: dict[str, object] = {
+        "wall_time_s": wall_time,
+        "dof": sk.nv,
+        "nodes": pred.study.transcription.nodes,
+        "speed_m_s": pred.speed,
+        "step_length_m": pred.step_length,
+        "step_time_s": T,
+        "cadence_steps_min": 60.0 / T,
+        "stance_fraction": float(np.mean(on[lead_side][:-1])),
+        "double_support_fraction": float(np.mean(both[:-1])),
+        "peak_vertical_grf_bw": _peaks(tf, fz_lead, prominence=0.05),
+        "symmetry_residual": pred.symmetry.residual(step.q, step.v),
+        "max_penetration_m": float(max(0.0, -float(np.min(x[2])))),
+        "max_slip_speed_m_s": float(np.max(slip[loaded_pts])) if loaded_pts.any() else 0.0,
+        "max_slip_m": _max_slip(x, loaded_pts),
+        "max_friction_ratio": float(np.max(ratio)),
+        "max_joint_speed_rad_s": float(np.max(np.abs(s["v"][revolute]))),
+        "cop_inside_support": cop_inside(wc, 1e-6 * BW),
+        "joint_range_deg": {names[i]: [float(np.degrees(cycle.q[i].min())),
+                                       float(np.degrees(cycle.q[i].max()))] for i in revolute},
+        "translation_range_m": {names[i]: [float(cycle.q[i].min()), float(cycle.q[i].max())]
+                                for i in range(len(names)) if i not in revolute},
+        "body_weight_n": BW,
+        "total_mass_kg": float(sk.total_mass),
+        "leading_foot": lead_side,
+        "contact_frames": [p.frame for p in contact.points],
+        "schedule": {"foot_flat": contact.schedule.foot_flat,
+                     "heel_off": contact.schedule.heel_off,
+                     "toe_off": contact.schedule.toe_off},
+    }
+    if pred.config.name:
+        summary["name"] = pred.config.name
+    return summary
+
+
+def grf_csv(cycle: Solution, body_weight: float) -> str:
+    """Per foot force (N, world) and CoP (m) at the cycle's collocation points."""
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    header = ["time_s", "cycle_percent"]
+    for side in SIDES:
+        header += [f"{side}_f{c}_n" for c in "xyz"] + [f"{side}_cop_{c}_m" for c in "xyz"]
+    header += [f"{side}_fz_bw" for side in SIDES]
+    w.writerow(header)
+    T2 = cycle.final_time
+    for j, t in enumerate(cycle.t):
+        row = [t, 100 * t / T2]
+        for side in SIDES:
+            row += list(cycle.extras[f"grf_{side}"][:, j]) + list(cycle.extras[f"cop_{side}"][:, j])
+        row += [cycle.extras[f"grf_{side}"][2, j] / body_weight for side in SIDES]
+        w.writerow(["" if np.isnan(x) else f"{x:.8g}" for x in row])
+    return buf.getvalue()
+
+
+def postprocess(pred: WalkPrediction, step: Solution, out: Path | None,
+                wall_start: float) -> tuple[Solution, Solution]:
+    """Extras, the cycle and the summary; write everything into ``out`` when given."""
+    add_foot_extras(pred, step)
+    cycle = full_cycle(step, pred.mirror, pred.forward_dof, pred.step_length,
+                       control_mirror(pred))
+    add_foot_extras(pred, cycle)
+    step.summary.update(summarize(pred, step, cycle, time.perf_counter() - wall_start))
+    cycle.summary.update({k: step.summary[k] for k in (
+        "speed_m_s", "step_length_m", "step_time_s", "cadence_steps_min", "dof", "nodes")})
+    if out is not None:
+        out = Path(out)
+        step.summary["wall_time_s"] = time.perf_counter() - wall_start
+        step.save(out)
+        cycle.save(out / "cycle")
+        atomic_write_text(out / "cycle.csv", cycle.trajectory_csv())
+        atomic_write_text(out / "grf.csv", grf_csv(cycle, pred.body_weight))
+        from predyn.viz.gait_plots import plot_gait
+
+        plot_gait(cycle, out, pred.body_weight, pred.config.leading,
+                  foot_outlines(pred))
+    return step, cycle
+
+
+def foot_outlines(pred: WalkPrediction) -> dict[str, np.ndarray]:
+    """Per foot the (x, y) of its contact points at q = 0 (m): the outline of the sole."""
+    x0 = np.asarray(pred.contact.positions(np.zeros(pred.skeleton.nq)))
+    return {side: x0[:2, pred.contact.side_indices(side)] for side in SIDES}
+
+
+def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout) -> Solution:
+    """Build, solve, post-process and write ``out``; return the step's solution."""
+    t0 = time.perf_counter()
+    pred = build(cfg, out, log=log)
+    guess = kinematic_guess(pred)
+    if cfg.solver.initial_guess == "sagittal":
+        stage = build(sagittal_stage_config(cfg, pred), Path(out) / "stage", log=log)
+        if log is not None:
+            print(f"[stage] sagittal model ({stage.skeleton.nv} DOF) first", file=log)
+        first = stage.study.solve(kinematic_guess(stage))
+        if first.converged:
+            first.summary["contact_frames"] = [p.frame for p in stage.contact.points]
+            guess = guess_from(pred, first)
+        elif log is not None:
+            print("[stage] sagittal stage did not converge; starting from the pattern",
+                  file=log)
+    step = pred.study.solve(guess, keep_failed=out)
+    step, _ = postprocess(pred, step, out, t0)
+    return step
+
+
+def report(solution: Solution) -> str:
+    """One line for the terminal."""
+    s = solution.summary
+    peaks = s.get("peak_vertical_grf_bw", [])
+    return (("converged" if solution.converged else "NOT converged") + f" ({solution.status}); "
+            f"{solution.iterations} iterations, {solution.solve_time_s:.1f} s solve, "
+            f"{s.get('wall_time_s', float('nan')):.1f} s wall; {s.get('dof')} DOF, "
+            f"{s.get('nodes')} intervals; {s.get('speed_m_s', 0):.2f} m/s, step "
+            f"{s.get('step_length_m', 0):.2f} m in {s.get('step_time_s', 0):.3f} s "
+            f"({s.get('cadence_steps_min', 0):.0f} steps/min); vertical GRF peaks "
+            + "/".join(f"{p:.2f}" for p in peaks) + " BW; "
+            f"EOM residual {s.get('dynamics_residual', float('nan')):.1e} N m")
+
+
+def interpolate_controls(sol: Solution, times: np.ndarray, name: str) -> np.ndarray:
+    """A force element's unknowns at ``times`` (quadratic interpolant), for views."""
+    return interpolate_quadratic(times, sol.t, sol.controls[name])

@@ -1,0 +1,131 @@
+"""Contact schedule, contact kinematics, mirror map and loads: fast unit tests."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from predyn.skeleton import Skeleton
+from predyn.task.contact import (
+    ContactPoint,
+    FootContact,
+    GaitSchedule,
+    independent_rows,
+    step_loaded,
+)
+from predyn.task.loads import PointLoad, add_loads
+from predyn.task.symmetry import SagittalMirror
+
+ROOT = Path(__file__).resolve().parents[1]
+MODELS = {name: ROOT / "models" / f"{name}.urdf" for name in ("human55", "sagittal")}
+POINTS = [ContactPoint(f"{s}_{n}", s, "heel" if n == "heel" else "forefoot")
+          for s in ("left", "right") for n in ("heel", "met1", "met5", "toe")]
+
+
+def _skeleton(name: str) -> Skeleton:
+    if not MODELS[name].is_file():
+        pytest.skip(f"models/{name}.urdf missing")
+    return Skeleton.from_urdf(MODELS[name])
+
+
+def test_schedule_fractions() -> None:
+    """Perry's events on a 21-point step: heel strike, foot flat, opposite toe off, heel off."""
+    sched = GaitSchedule(foot_flat=0.08, heel_off=0.31, toe_off=0.60)
+    assert sched.double_support == pytest.approx(0.10)
+    L = step_loaded(POINTS, sched, "right", 21)
+    s = np.linspace(0, 1, 21)
+    right_heel, right_toe = L[4], L[7]
+    left_heel, left_toe = L[0], L[3]
+    assert not left_heel.any()  # the trailing heel is already off at the step's start
+    assert right_heel[0] and not right_heel[-1]
+    assert s[~right_heel].min() == pytest.approx(0.60)  # heel off at 31 % of the cycle
+    assert s[right_toe].min() == pytest.approx(0.15)  # foot flat at 8 % (snapped)
+    assert right_toe[-1]
+    assert s[~left_toe].min() == pytest.approx(0.20)  # opposite toe off at 10 % = 20 % step
+    with pytest.raises(ValueError):
+        GaitSchedule(foot_flat=0.3, heel_off=0.2)
+
+
+def test_independent_rows() -> None:
+    J = np.array([[1.0, 0, 0], [2.0, 0, 0], [0, 1.0, 0], [1.0, 1.0, 0], [0, 0, 0]])
+    assert independent_rows(J) == [0, 2]
+
+
+@pytest.mark.parametrize("name", ["human55", "sagittal"])
+def test_contact_kinematics_match_pinocchio(name: str) -> None:
+    sk = _skeleton(name)
+    fc = FootContact(sk, POINTS, GaitSchedule())
+    rng = np.random.default_rng(1)
+    q = rng.normal(size=(sk.nq, 3)) * 0.3
+    v = rng.normal(size=(sk.nv, 3))
+    x, xd = fc.positions_at(q), fc.velocities_at(q, v)
+    data = sk.model.createData()
+    for j in range(3):
+        pin.forwardKinematics(sk.model, data, q[:, j], v[:, j])
+        pin.updateFramePlacements(sk.model, data)
+        for i, p in enumerate(POINTS):
+            fid = sk.model.getFrameId(p.frame)
+            np.testing.assert_allclose(x[:, j, i], data.oMf[fid].translation, atol=1e-12)
+            vel = pin.getFrameVelocity(sk.model, data, fid,
+                                       pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).linear
+            np.testing.assert_allclose(xd[:, j, i], vel, atol=1e-10)
+    # generalized force = J^T f, against Pinocchio's frame Jacobians
+    f = rng.normal(size=3 * len(POINTS))
+    Q = np.asarray(fc.generalized(q[:, 0], f)).ravel()
+    pin.computeJointJacobians(sk.model, data, q[:, 0])
+    pin.updateFramePlacements(sk.model, data)
+    ref = sum(pin.getFrameJacobian(sk.model, data, sk.model.getFrameId(p.frame),
+                                   pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3].T
+              @ f[3 * i:3 * i + 3] for i, p in enumerate(POINTS))
+    np.testing.assert_allclose(Q, ref, atol=1e-9)
+
+
+def test_points_on_ground_at_standing() -> None:
+    sk = _skeleton("human55")
+    fc = FootContact(sk, POINTS, GaitSchedule())
+    x = fc.positions_at(np.zeros((sk.nq, 1)))
+    np.testing.assert_allclose(x[2], 0.0, atol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["human55", "sagittal"])
+def test_mirror_map(name: str) -> None:
+    """mirror(q) moves the contact points of one foot onto the mirrored points of the other."""
+    sk = _skeleton(name)
+    m = SagittalMirror(sk)
+    fc = FootContact(sk, POINTS, GaitSchedule())
+    rng = np.random.default_rng(2)
+    lo, hi = sk.position_limits
+    q = np.clip(rng.normal(size=(sk.nq, 1)) * 0.2, lo[:, None], hi[:, None])
+    x, xm = fc.positions_at(q), fc.positions_at(m.mirror_q(q))
+    frames = [p.frame for p in POINTS]
+    for i, p in enumerate(POINTS):
+        twin = frames.index(p.frame.replace("left_", "X").replace("right_", "left_")
+                            .replace("X", "right_"))
+        np.testing.assert_allclose(xm[:, 0, twin], x[:, 0, i] * np.array([1, -1, 1]),
+                                   atol=1e-12)
+    np.testing.assert_allclose(m.mirror_q(m.mirror_q(q)), q)
+    sym = ca.MX.sym("q", sk.nq)
+    np.testing.assert_allclose(ca.Function("f", [sym], [m.mirror_q(sym)])(q[:, 0]).full(),
+                               m.mirror_q(q))
+    try:
+        from predyn.dynamics.mirror import mirror_map
+    except ImportError:
+        return
+    theirs = mirror_map(sk.model)
+    np.testing.assert_allclose(theirs.mirror_q(q), m.mirror_q(q), atol=1e-12)
+
+
+def test_point_load_adds_mass_and_moves_com() -> None:
+    sk = _skeleton("human55")
+    m0 = sk.total_mass
+    com0 = pin.centerOfMass(sk.model, sk.model.createData(), np.zeros(sk.nq)).copy()
+    add_loads(sk, [PointLoad("thorax", 20.0, (-0.2, 0.0, 0.1))])
+    assert sk.total_mass == pytest.approx(m0 + 20.0)
+    com = pin.centerOfMass(sk.model, sk.model.createData(), np.zeros(sk.nq))
+    assert com[0] < com0[0]
+    with pytest.raises(KeyError):
+        add_loads(sk, [PointLoad("backpack", 1.0)])

@@ -1,0 +1,187 @@
+"""The walk on the sagittal model (coarse mesh): convergence, physics, summary, CLI errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from predyn.config import load_config
+from predyn.solution import Solution
+from predyn.studies import walk
+
+ROOT = Path(__file__).resolve().parents[1]
+SAGITTAL = ROOT / "models" / "sagittal.urdf"
+NODES = 12
+
+pytestmark = pytest.mark.skipif(not SAGITTAL.is_file(), reason="models/sagittal.urdf missing")
+
+
+def _config(tmp: Path, **overrides: object) -> Path:
+    data = yaml.safe_load((ROOT / "configs" / "walk_sagittal.yaml").read_text())
+    data["model"] = str(SAGITTAL)
+    data["transcription"] = {"nodes": NODES}
+    data["solver"] = {"tolerance": 1e-6, "max_iterations": 1500, "progress_every": 0}
+    data.update(overrides)
+    path = tmp / "walk.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+@pytest.fixture(scope="module")
+def result(tmp_path_factory: pytest.TempPathFactory):
+    tmp = tmp_path_factory.mktemp("walk")
+    cfg = load_config(_config(tmp))
+    out = tmp / "out"
+    pred = walk.build(cfg, out, log=None)
+    step = pred.study.solve(walk.kinematic_guess(pred), keep_failed=out)
+    import time
+
+    step, cycle = walk.postprocess(pred, step, out, time.perf_counter())
+    return pred, step, cycle, out
+
+
+def test_converges_with_exact_dynamics(result) -> None:
+    pred, step, _, _ = result
+    assert step.converged, step.status
+    assert step.summary["dynamics_residual"] < 1e-6  # N m
+    assert step.summary["symmetry_residual"] < 1e-6
+
+
+def test_contact_physics_at_collocation_points(result) -> None:
+    pred, step, _, _ = result
+    c = pred.contact
+    M = step.t.size
+    loaded = c.loaded(M)
+    u = step.controls[c.name]
+    fx, fy, fz = u[0::3], u[1::3], u[2::3]
+    # no force on an unloaded point (bounds 0; IPOPT relaxes bounds by 1e-8 scaled units),
+    # f_z >= 0, friction pyramid
+    assert np.max(np.abs(u[np.repeat(~loaded, 3, axis=0)])) < 1e-4  # N
+    assert np.all(fz >= -1e-4)
+    assert np.all(np.abs(fx) <= c.mu * fz + 1e-4)
+    assert np.all(np.abs(fy) <= c.mu * fz + 1e-4)
+    # loaded points on the ground, every point above it
+    x = c.positions_at(step.q)
+    z = x[2].T  # (P, M)
+    assert np.all(z >= -1e-6)
+    assert np.max(np.abs(z[loaded])) < 1e-6
+    # no slip: a loaded point stays where its contact began (collocation points, m), and
+    # its velocity there is small (positions are imposed, velocities follow by collocation)
+    for i in range(loaded.shape[0]):
+        idx = np.flatnonzero(loaded[i])
+        for run in np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1):
+            if run.size:
+                assert np.ptp(x[0, run, i]) < 1e-6 and np.ptp(x[1, run, i]) < 1e-6
+    xd = c.velocities_at(step.q, step.v)
+    assert np.max(np.hypot(xd[0], xd[1]).T[loaded]) < 0.05
+
+
+def test_motion_between_nodes(result) -> None:
+    """On a grid 10x finer than the mesh: no penetration, little slip, speeds in bounds."""
+    pred, step, _, _ = result
+    s = step.summary
+    assert s["max_penetration_m"] < 2e-3
+    assert s["max_slip_m"] < 5e-3  # drift of a loaded point between collocation points
+    vmax = pred.skeleton.velocity_limits[walk.revolute_dofs(pred.skeleton)].max()
+    assert s["max_joint_speed_rad_s"] <= 1.05 * vmax
+    tf = np.linspace(0, step.final_time, 10 * NODES + 1)
+    a = step.sample(tf)["a"]
+    # bounds hold at the points; the quadratic between them may overshoot a little
+    assert np.max(np.abs(a)) <= 1.1 * pred.config.solver.acceleration_limit
+
+
+def test_cop_inside_support(result) -> None:
+    pred, step, cycle, _ = result
+    assert step.summary["cop_inside_support"] is True
+    for side in ("left", "right"):
+        assert cycle.extras[f"grf_{side}"].shape == (3, cycle.t.size)
+
+
+def test_summary_agrees_with_files(result) -> None:
+    pred, step, cycle, out = result
+    summary = json.loads((out / "summary.json").read_text())
+    for key in ("converged", "status", "iterations", "solve_time_s", "wall_time_s",
+                "objective", "dof", "nodes", "speed_m_s", "step_length_m", "step_time_s",
+                "cadence_steps_min", "stance_fraction", "double_support_fraction",
+                "peak_vertical_grf_bw", "dynamics_residual", "symmetry_residual",
+                "max_penetration_m", "max_joint_speed_rad_s", "cop_inside_support",
+                "joint_range_deg"):
+        assert key in summary, key
+    sol = Solution.load(out)
+    T = sol.t[-1]
+    assert summary["step_time_s"] == pytest.approx(T)
+    assert summary["cadence_steps_min"] == pytest.approx(60.0 / T)
+    assert summary["speed_m_s"] * T == pytest.approx(summary["step_length_m"])
+    tx = sol.dof_names.index("pelvis_tx")
+    assert sol.q[tx, -1] - sol.q[tx, 0] == pytest.approx(summary["step_length_m"], abs=1e-6)
+    assert pred.symmetry.residual(sol.q, sol.v) == pytest.approx(
+        summary["symmetry_residual"], abs=1e-9)
+    cyc = Solution.load(out / "cycle")
+    assert cyc.t[-1] == pytest.approx(2 * T)
+    for name, (lo, hi) in summary["joint_range_deg"].items():
+        i = cyc.dof_names.index(name)
+        assert np.degrees(cyc.q[i].min()) == pytest.approx(lo)
+        assert np.degrees(cyc.q[i].max()) == pytest.approx(hi)
+    fz = cyc.extras[f"grf_{summary['leading_foot']}"][2] / summary["body_weight_n"]
+    assert max(summary["peak_vertical_grf_bw"]) == pytest.approx(fz.max(), rel=0.02)
+    # the double support from the forces: both feet loaded ~ 2 x (toe_off - 0.5) of the cycle
+    assert summary["double_support_fraction"] == pytest.approx(0.2, abs=0.06)
+    for name in ("cycle.csv", "grf.csv", "gait_angles.png", "gait_torques.png",
+                 "gait_grf.png", "gait_cop.png"):
+        assert (out / name).is_file(), name
+
+
+def test_cycle_second_half_is_mirrored_step(result) -> None:
+    pred, step, cycle, _ = result
+    M = step.t.size
+    m = pred.mirror
+    np.testing.assert_allclose(cycle.q[:, M - 1:], m.mirror_q(step.q)
+                               + pred.symmetry.shift(step.q.shape[0])[:, None])
+    np.testing.assert_allclose(cycle.v[:, :M], step.v)
+
+
+@pytest.mark.parametrize("override, key", [
+    ({"speed": 10.0}, "speed"),
+    ({"subject": {"mass": -5.0}}, "subject.mass"),
+    ({"step_length": 3.0}, "step_length"),
+    ({"bogus": 1}, "bogus"),
+    ({"speed": "fast"}, "speed"),
+    ({"model": "no_such_model.urdf"}, "model"),
+    ({"contact": {"heel_points": ["calcaneus"]}}, "contact.heel_points"),
+    ({"loads": [{"segment": "backpack_frame", "mass": 20.0}]}, "loads.0.segment"),
+])
+def test_bad_input_exits_2(tmp_path: Path, override: dict, key: str) -> None:
+    path = _config(tmp_path, **override)
+    proc = subprocess.run([sys.executable, "-m", "predyn", "predict", str(path), "--out",
+                           str(tmp_path / "out")], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert str(path) in lines[0] and key in lines[0]
+
+
+def test_block_hessian_equals_casadi_hessian(tmp_path: Path) -> None:
+    """The assembled Hessian of the Lagrangian (block_hessian) is CasADi's, to rounding."""
+    import casadi as ca
+
+    from predyn.transcription import HermiteSimpson
+
+    pred = walk.build(load_config(_config(tmp_path, transcription={"nodes": 4})),
+                      tmp_path / "out", log=None)
+    tr = HermiteSimpson(4, midpoint_controls="linear", block_hessian=True)
+    nlp = tr.transcribe(pred.problem, walk.kinematic_guess(pred))
+    lf, lg = ca.MX.sym("lf"), ca.MX.sym("lg", nlp.g.shape[0])
+    ref = ca.Function("h", [nlp.x, lf, lg],
+                      [ca.triu(ca.hessian(lf * nlp.f + ca.dot(lg, nlp.g), nlp.x)[0])])
+    rng = np.random.default_rng(0)
+    x = nlp.x0 + 0.01 * rng.normal(size=nlp.x0.size)
+    lam = rng.normal(size=nlp.g.shape[0])
+    A = ref(x, 0.7, lam).full()
+    B = nlp.info["hess_lag"](x, np.zeros(0), 0.7, lam).full()
+    assert np.max(np.abs(A - B)) <= 1e-10 * np.max(np.abs(A))
