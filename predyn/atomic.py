@@ -18,7 +18,7 @@ def atomic_write(path: str | Path, write: Callable[[IO], None], mode: str = "w")
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
-        with os.fdopen(fd, mode) as fh:
+        with os.fdopen(fd, mode, **({} if "b" in mode else {"encoding": "utf-8"})) as fh:
             write(fh)
         # mkstemp makes owner-only files; results are for everyone the umask allows.
         umask = os.umask(0)

@@ -9,6 +9,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from predyn.dynamics.mirror import mirror_map
 from predyn.skeleton import Skeleton
 from predyn.task.contact import (
     ContactPoint,
@@ -18,7 +19,6 @@ from predyn.task.contact import (
     step_loaded,
 )
 from predyn.task.loads import PointLoad, add_loads
-from predyn.task.symmetry import SagittalMirror
 
 ROOT = Path(__file__).resolve().parents[1]
 MODELS = {name: ROOT / "models" / f"{name}.urdf" for name in ("human55", "sagittal")}
@@ -95,7 +95,7 @@ def test_points_on_ground_at_standing() -> None:
 def test_mirror_map(name: str) -> None:
     """mirror(q) moves the contact points of one foot onto the mirrored points of the other."""
     sk = _skeleton(name)
-    m = SagittalMirror(sk)
+    m = mirror_map(sk)
     fc = FootContact(sk, POINTS, GaitSchedule())
     rng = np.random.default_rng(2)
     lo, hi = sk.position_limits
@@ -111,12 +111,6 @@ def test_mirror_map(name: str) -> None:
     sym = ca.MX.sym("q", sk.nq)
     np.testing.assert_allclose(ca.Function("f", [sym], [m.mirror_q(sym)])(q[:, 0]).full(),
                                m.mirror_q(q))
-    try:
-        from predyn.dynamics.mirror import mirror_map
-    except ImportError:
-        return
-    theirs = mirror_map(sk.model)
-    np.testing.assert_allclose(theirs.mirror_q(q), m.mirror_q(q), atol=1e-12)
 
 
 def test_point_load_adds_mass_and_moves_com() -> None:

@@ -30,18 +30,10 @@ import pinocchio as pin
 
 from predyn.dynamics.joints import JointStep, joint_steps
 from predyn.errors import ModelError
+from predyn.skeleton.skeleton import twin_name
 
 _S = np.diag([1.0, -1.0, 1.0])
 _TOL = 1e-6
-
-
-def twin_name(name: str) -> str:
-    """``left_*`` <-> ``right_*``; a name without a side prefix is its own twin."""
-    if name.startswith("left_"):
-        return "right_" + name[len("left_"):]
-    if name.startswith("right_"):
-        return "left_" + name[len("right_"):]
-    return name
 
 
 def dof_names(model: pin.Model) -> list[str]:

@@ -11,7 +11,7 @@ from predyn.skeleton.human55 import (
     write_human55,
     write_sagittal,
 )
-from predyn.skeleton.skeleton import RootJoint, Skeleton
+from predyn.skeleton.skeleton import RootJoint, Skeleton, twin_name
 
 __all__ = [
     "CONTACT_FRAMES",
@@ -21,6 +21,7 @@ __all__ = [
     "RootJoint",
     "Skeleton",
     "build_human55",
+    "twin_name",
     "build_sagittal",
     "human55_dofs",
     "write_human55",

@@ -121,6 +121,7 @@ from pathlib import Path
 
 import numpy as np
 
+from predyn.atomic import atomic_write_text
 from predyn.skeleton.anthropometry import (
     DE_LEVA_MALE,
     MassPiece,
@@ -135,7 +136,6 @@ from predyn.skeleton.urdf_writer import (
     Visual,
     mirror_name,
     urdf_text,
-    write_text_atomic,
 )
 
 DEFAULT_STATURE = 1.75  # m
@@ -788,10 +788,10 @@ def build_sagittal(stature: float = DEFAULT_STATURE, mass: float = DEFAULT_MASS,
 def write_human55(path: str | Path, stature: float = DEFAULT_STATURE,
                   mass: float = DEFAULT_MASS) -> Path:
     """Write :func:`build_human55` to ``path`` atomically (temporary file, then rename)."""
-    return write_text_atomic(path, build_human55(stature, mass))
+    return atomic_write_text(path, build_human55(stature, mass))
 
 
 def write_sagittal(path: str | Path, stature: float = DEFAULT_STATURE,
                    mass: float = DEFAULT_MASS, arms: bool = False) -> Path:
     """Write :func:`build_sagittal` to ``path`` atomically (temporary file, then rename)."""
-    return write_text_atomic(path, build_sagittal(stature, mass, arms))
+    return atomic_write_text(path, build_sagittal(stature, mass, arms))

@@ -18,6 +18,18 @@ from predyn.errors import ModelError
 RootJoint = Literal["fixed", "free-flyer"]
 
 
+def twin_name(name: str) -> str:
+    """The left-right twin of a joint, link or frame name: ``left_*`` <-> ``right_*``.
+
+    A name without a side prefix (a central DOF) is its own twin.
+    """
+    if name.startswith("left_"):
+        return "right_" + name[len("left_"):]
+    if name.startswith("right_"):
+        return "left_" + name[len("right_"):]
+    return name
+
+
 @dataclass
 class Skeleton:
     """A multibody model with its visual geometry and per-DOF names and limits.

@@ -9,16 +9,14 @@ same inputs always give the same text; mirroring a value (x -> -x) mirrors its t
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
 from predyn.skeleton.anthropometry import MassPiece
+from predyn.skeleton.skeleton import twin_name
 
 _SNAP = 1e-13  # |x| below this prints as 0 (round-off of sums that cancel exactly in theory)
 
@@ -45,13 +43,8 @@ def xml_comment(text: str, indent: str = "  ") -> str:
     return f"{indent}<!-- {text} -->\n"
 
 
-def mirror_name(name: str) -> str:
-    """left_* <-> right_*; central names are their own mirror."""
-    if name.startswith("left_"):
-        return "right_" + name[len("left_"):]
-    if name.startswith("right_"):
-        return "left_" + name[len("right_"):]
-    return name
+#: left_* <-> right_* (see :func:`predyn.skeleton.skeleton.twin_name`).
+mirror_name = twin_name
 
 
 _S = np.array([1.0, -1.0, 1.0])  # reflection y -> -y
@@ -189,19 +182,3 @@ def urdf_text(robot: str, materials: dict[str, tuple[float, float, float, float]
         out.append(element.to_xml())
     out.append("</robot>\n")
     return "".join(out)
-
-
-def write_text_atomic(path: str | Path, text: str) -> Path:
-    """Write ``text`` to ``path`` through a temporary file in the same folder, then rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path

@@ -31,9 +31,11 @@ import numpy as np
 from predyn.atomic import atomic_write_text
 from predyn.config.loader import config_path
 from predyn.config.walk import WalkConfig
+from predyn.dynamics.mirror import mirror_map
 from predyn.errors import ConfigError, InputError
-from predyn.skeleton import Skeleton
+from predyn.skeleton import Skeleton, twin_name
 from predyn.solution import Solution
+from predyn.solution.cycle import full_cycle
 from predyn.solve import IpoptSolver
 from predyn.study import Study
 from predyn.task import BoundaryCondition, Bounds, Horizon, Problem, TorqueSquare, WeightedSum
@@ -45,7 +47,7 @@ from predyn.task.contact import (
     GaitSchedule,
 )
 from predyn.task.loads import PointLoad, add_loads
-from predyn.task.symmetry import MirrorSymmetry, full_cycle, mirror_map, twin_name
+from predyn.task.symmetry import MirrorSymmetry
 from predyn.transcription import HermiteSimpson
 from predyn.transcription.hermite_simpson import interpolate_quadratic
 

@@ -14,7 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from predyn.viz.plots import _save  # noqa: E402
+from predyn.viz.plots import save_png  # noqa: E402
 
 JOINTS = ("hip_flexion", "knee_flexion", "ankle_flexion")
 LABELS = {"hip_flexion": "hip flexion", "knee_flexion": "knee flexion",
@@ -24,6 +24,25 @@ LABELS = {"hip_flexion": "hip flexion", "knee_flexion": "knee flexion",
 def _fine(solution, n: int = 400) -> tuple[np.ndarray, dict[str, np.ndarray]]:  # noqa: ANN001
     t = np.linspace(0.0, solution.final_time, n)
     return t, solution.sample(t)
+
+
+def _joint_panels(pct: np.ndarray, names: list[str], values: np.ndarray, side: str,
+                  suffix: str, ylabel: str, path: Path) -> Path:
+    """One panel per sagittal joint: ``side`` solid, the other leg dashed."""
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.2))
+    other = "left" if side == "right" else "right"
+    for ax, joint in zip(axes, JOINTS, strict=True):
+        for sd, style in ((side, "-"), (other, "--")):
+            n = f"{sd}_{joint}"
+            if n in names:
+                ax.plot(pct, values[names.index(n)], style, label=sd)
+        ax.set_title(LABELS[joint] + suffix)
+        ax.set_xlabel("gait cycle (%)")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel(ylabel)
+    axes[0].legend()
+    fig.tight_layout()
+    return save_png(fig, path)
 
 
 def plot_gait(cycle, out: str | Path, body_weight: float, side: str = "right",  # noqa: ANN001
@@ -40,33 +59,10 @@ def plot_gait(cycle, out: str | Path, body_weight: float, side: str = "right",  
     pct = 100 * t / cycle.final_time
     names = cycle.dof_names
 
-    fig, axes = plt.subplots(1, 3, figsize=(11, 3.2))
-    for ax, joint in zip(axes, JOINTS, strict=True):
-        for sd, style in ((side, "-"), ("left" if side == "right" else "right", "--")):
-            n = f"{sd}_{joint}"
-            if n in names:
-                ax.plot(pct, np.degrees(s["q"][names.index(n)]), style, label=sd)
-        ax.set_title(LABELS[joint])
-        ax.set_xlabel("gait cycle (%)")
-        ax.grid(alpha=0.3)
-    axes[0].set_ylabel("angle (deg)")
-    axes[0].legend()
-    fig.tight_layout()
-    paths.append(_save(fig, out / "gait_angles.png"))
-
-    fig, axes = plt.subplots(1, 3, figsize=(11, 3.2))
-    for ax, joint in zip(axes, JOINTS, strict=True):
-        for sd, style in ((side, "-"), ("left" if side == "right" else "right", "--")):
-            n = f"{sd}_{joint}"
-            if n in cycle.tau_names:
-                ax.plot(pct, s["tau"][cycle.tau_names.index(n)], style, label=sd)
-        ax.set_title(LABELS[joint] + " torque")
-        ax.set_xlabel("gait cycle (%)")
-        ax.grid(alpha=0.3)
-    axes[0].set_ylabel("torque (N m)")
-    axes[0].legend()
-    fig.tight_layout()
-    paths.append(_save(fig, out / "gait_torques.png"))
+    paths.append(_joint_panels(pct, names, np.degrees(s["q"]), side, "", "angle (deg)",
+                               out / "gait_angles.png"))
+    paths.append(_joint_panels(pct, cycle.tau_names, s["tau"], side, " torque",
+                               "torque (N m)", out / "gait_torques.png"))
 
     tp = 100 * cycle.t / cycle.final_time
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.2))
@@ -84,7 +80,7 @@ def plot_gait(cycle, out: str | Path, body_weight: float, side: str = "right",  
         ax.grid(alpha=0.3)
     axes[0].legend()
     fig.tight_layout()
-    paths.append(_save(fig, out / "gait_grf.png"))
+    paths.append(save_png(fig, out / "gait_grf.png"))
 
     fig, axes = plt.subplots(1, 2, figsize=(8, 3.6))
     for ax, sd in zip(axes, ("left", "right"), strict=True):
@@ -104,7 +100,7 @@ def plot_gait(cycle, out: str | Path, body_weight: float, side: str = "right",  
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     fig.tight_layout()
-    paths.append(_save(fig, out / "gait_cop.png"))
+    paths.append(save_png(fig, out / "gait_cop.png"))
     return paths
 
 

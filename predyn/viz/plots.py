@@ -19,7 +19,7 @@ QUANTITIES = {
 }
 
 
-def _save(fig, path: Path) -> Path:
+def save_png(fig, path: Path) -> Path:
     atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=110), mode="wb")
     plt.close(fig)
     return path
@@ -60,7 +60,7 @@ def plot_comparison(entries: list[tuple[str, object]], reference, dof: int, titl
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
         fig.tight_layout()
-        paths.append(_save(fig, Path(f"{prefix}_{qname}.png")))
+        paths.append(save_png(fig, Path(f"{prefix}_{qname}.png")))
     return paths
 
 
@@ -85,5 +85,5 @@ def plot_solution(solution, reference, out: Path) -> list[Path]:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
         fig.tight_layout()
-        paths.append(_save(fig, out / f"{qname}.png"))
+        paths.append(save_png(fig, out / f"{qname}.png"))
     return paths
