@@ -1,0 +1,152 @@
+"""Initial guesses of a walk: a deterministic kinematic gait pattern, or another solution.
+
+The pattern is a caricature of normal gait (Winter 2009; Perry 1992) at each leg's phase, with
+torques by inverse dynamics under the scheduled share of body weight on the loaded points. It
+depends on nothing but the prediction, so the same config always starts from the same point.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from predyn.solution import Solution
+from predyn.task.contact import GRAVITY
+
+if TYPE_CHECKING:
+    from predyn.studies.walk import WalkPrediction
+
+SIDES = ("left", "right")
+
+
+def _bump(phase: np.ndarray, centre: float, width: float) -> np.ndarray:
+    d = (phase - centre + 0.5) % 1.0 - 0.5  # periodic distance
+    return np.exp(-(d / width) ** 2)
+
+
+def gait_pattern(phase: np.ndarray) -> dict[str, np.ndarray]:
+    """Sagittal joint angles (rad) of one leg over its gait cycle phase (0 = heel strike).
+
+    A smooth caricature of normal gait (shapes after Winter 2009): hip flexion
+    10 + 20 cos(2 pi (phase - 0.88)) deg (+30 late swing, -10 at terminal stance); knee
+    flexion 5 deg + a 13 deg loading bump at 15 % + a 55 deg swing bump at 72 %; ankle
+    dorsiflexion -5 deg at 5 %, +10 deg at 42 %, -18 deg at 62 %; toe dorsiflexion 25 deg at
+    55 %. Used only as the starting point of the optimization.
+    """
+    p = np.asarray(phase, dtype=float) % 1.0
+    deg = np.radians
+    return {
+        "hip_flexion": deg(10 + 20 * np.cos(2 * np.pi * (p - 0.88))),
+        "knee_flexion": deg(5 + 13 * _bump(p, 0.15, 0.07) + 55 * _bump(p, 0.72, 0.11)),
+        "ankle_flexion": deg(-5 * _bump(p, 0.05, 0.04) + 10 * _bump(p, 0.42, 0.12)
+                             - 18 * _bump(p, 0.62, 0.06)),
+        "toe_flexion": deg(25 * _bump(p, 0.55, 0.06)),
+    }
+
+
+def kinematic_guess(pred: WalkPrediction):  # noqa: ANN201 - a GuessProvider
+    """The deterministic initial guess (documented in docs/walking.md).
+
+    q(t): each leg follows :func:`gait_pattern` at its phase (leading leg phase t / 2T,
+    the other 0.5 + t / 2T); pelvis_tx = v t; pelvis_tz puts the lowest contact point on the
+    ground; every other DOF 0. qdot, qddot by central differences of q(t). Contact forces: the
+    body weight shared between the feet by the schedule (linear hand-over during double
+    support), evenly among each foot's loaded points, vertical. tau = ID(q, qdot, qddot) -
+    sum_p J_p^T f_p on the actuated DOF, clipped to the torque bounds.
+    """
+    sk, contact, problem = pred.skeleton, pred.contact, pred.problem
+    names = sk.dof_names
+    T, v = pred.step_time, pred.speed
+    lead = pred.config.leading
+    idx = {n: i for i, n in enumerate(names)}
+    tz = idx.get("pelvis_tz")
+    b = problem.bounds
+
+    def q_at(times: np.ndarray) -> np.ndarray:
+        q = np.zeros((sk.nq, times.size))
+        for side in SIDES:
+            phase = (0.0 if side == lead else 0.5) + times / (2 * T)
+            for joint, angle in gait_pattern(phase).items():
+                if f"{side}_{joint}" in idx:
+                    q[idx[f"{side}_{joint}"]] = angle
+        q[idx["pelvis_tx"]] = v * times
+        q = np.clip(q, b.q_lower[:, None], b.q_upper[:, None])
+        if tz is not None:
+            x = np.asarray(contact.positions.map(times.size)(q))  # (3, P*M)
+            zmin = x[2].reshape(times.size, -1).min(axis=1)
+            q[tz] -= zmin
+        return q
+
+    body_weight = sk.total_mass * GRAVITY
+    ds = 2 * contact.schedule.double_support  # fraction of the step
+
+    def provider(times: np.ndarray) -> dict[str, np.ndarray]:
+        times = np.asarray(times, dtype=float)
+        h = 1e-4 * T
+        q, qp, qm = q_at(times), q_at(times + h), q_at(times - h)
+        qd = (qp - qm) / (2 * h)
+        qdd = (qp - 2 * q + qm) / h**2
+        qd = np.clip(qd, b.v_lower[:, None], b.v_upper[:, None])
+        qdd = np.clip(qdd, b.a_lower[:, None], b.a_upper[:, None])
+        M = times.size
+        loaded = contact.loaded(M)
+        s = times / T
+        share = {lead: np.clip(s / ds, 0.0, 1.0)}
+        share[[x for x in SIDES if x != lead][0]] = 1.0 - share[lead]
+        F = np.zeros((contact.n_controls, M))
+        for side in SIDES:
+            ids = contact.side_indices(side)
+            n_on = loaded[ids].sum(axis=0)
+            for i in ids:
+                F[3 * i + 2] = np.where(loaded[i], share[side] * body_weight
+                                        / np.maximum(n_on, 1), 0.0)
+        return complete_guess(pred, q, qd, qdd, F)
+
+    return provider
+
+
+def complete_guess(pred: WalkPrediction, q: np.ndarray, v: np.ndarray, a: np.ndarray,
+                   F: np.ndarray) -> dict[str, np.ndarray]:
+    """Clip a motion to the bounds and add tau = ID(q, v, a) - sum_p J_p^T f_p (clipped)."""
+    problem, contact = pred.problem, pred.contact
+    b = problem.bounds
+    M = q.shape[1]
+    q = np.clip(q, b.q_lower[:, None], b.q_upper[:, None])
+    v = np.clip(v, b.v_lower[:, None], b.v_upper[:, None])
+    a = np.clip(a, b.a_lower[:, None], b.a_upper[:, None])
+    tau_id = np.asarray(problem.dynamics.map(M)(q, v, a))
+    Q = np.asarray(contact.generalized.map(M)(q, F))
+    tau = np.clip((tau_id - Q)[problem.actuated], b.tau_lower[:, None], b.tau_upper[:, None])
+    return {"q": q, "v": v, "a": a, "tau": tau, contact.name: F}
+
+
+def guess_from(pred: WalkPrediction, other: Solution):  # noqa: ANN201 - a GuessProvider
+    """A guess for ``pred`` from another model's solution: DOF and contact points by name.
+
+    DOF the other model lacks are 0; forces of points it lacks are 0; tau by inverse
+    dynamics of this model (:func:`complete_guess`).
+    """
+    names = pred.skeleton.dof_names
+    rows = [(i, other.dof_names.index(n)) for i, n in enumerate(names) if n in other.dof_names]
+    other_frames = list(other.summary.get("contact_frames", []))
+    frames = [p.frame for p in pred.contact.points]
+
+    def provider(times: np.ndarray) -> dict[str, np.ndarray]:
+        s = other.sample(np.asarray(times, dtype=float))
+        M = len(times)
+        q, v, a = (np.zeros((len(names), M)) for _ in range(3))
+        for i, k in rows:
+            q[i], v[i], a[i] = s["q"][k], s["v"][k], s["a"][k]
+        F = np.zeros((pred.contact.n_controls, M))
+        u = s.get(pred.contact.name)
+        if u is not None:
+            for i, f in enumerate(frames):
+                if f in other_frames:
+                    j = other_frames.index(f)
+                    F[3 * i:3 * i + 3] = u[3 * j:3 * j + 3]
+        return complete_guess(pred, q, v, a, F)
+
+    return provider
+
+
