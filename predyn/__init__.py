@@ -6,4 +6,13 @@ measure is minimized subject to what is known about the task (Xiang et al., Stru
 Optim. 41:465-479, 2010).
 """
 
+import os as _os
+
+# IPOPT's linear solver (MUMPS with CasADi's bundled OpenBLAS) gives iterates that depend on the
+# number of BLAS threads, and on these 2-core machines one thread is also the fastest. Pinning
+# it here, before CasADi loads its solver plugins, makes every prediction reproducible. Set the
+# variables yourself before importing predyn to choose otherwise.
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+    _os.environ.setdefault(_var, "1")
+
 __version__ = "0.1.0"

@@ -12,14 +12,13 @@ The NLP (Xiang et al. 2010's predictive dynamics, Hermite-Simpson collocation):
 T = L / v is fixed by the declared speed v and step length L. The step starts at heel strike
 of the leading foot and ends at heel strike of the other one.
 
-Initial guess (deterministic; see :func:`predyn.studies.walk_guess.kinematic_guess`): a kinematic gait pattern, torques
-from inverse dynamics under the scheduled share of body weight on the loaded points.
+Initial guess (deterministic; ``predyn.studies.walk_guess``): a kinematic gait pattern,
+torques from inverse dynamics under the scheduled share of body weight on the loaded points.
+Gait figures: ``predyn.studies.walk_summary``.
 """
 
 from __future__ import annotations
 
-import csv
-import io
 import sys
 import time
 from dataclasses import dataclass
@@ -38,6 +37,7 @@ from predyn.solution import Solution
 from predyn.solution.cycle import full_cycle
 from predyn.solve import IpoptSolver
 from predyn.studies.walk_guess import SIDES, guess_from, kinematic_guess
+from predyn.studies.walk_summary import grf_csv, summarize
 from predyn.study import Study
 from predyn.task import BoundaryCondition, Bounds, Horizon, Problem, TorqueSquare, WeightedSum
 from predyn.task.contact import (
@@ -51,11 +51,6 @@ from predyn.task.loads import PointLoad, add_loads
 from predyn.task.symmetry import MirrorSymmetry
 from predyn.transcription import HermiteSimpson
 from predyn.transcription.hermite_simpson import interpolate_quadratic
-
-#: Vertical force (fraction of body weight) above which a foot counts as on the ground.
-LOADED_THRESHOLD_BW = 0.01
-#: Points per interval of the fine grid used for checks between collocation points.
-FINE = 10
 
 
 @dataclass
@@ -245,160 +240,6 @@ def add_foot_extras(pred: WalkPrediction, sol: Solution) -> dict[str, dict[str, 
         shift[2] = 0.0
         sol.extras[f"cop_{side}_sole"] = w["cop"] + shift
     return wrench
-
-
-def _inside(point: np.ndarray, polygon: np.ndarray, tol: float = 1e-6) -> bool:
-    """Is the 2-D point in the convex hull of the polygon's vertices (or on its segment)?"""
-    from scipy.spatial import ConvexHull, QhullError
-
-    pts = np.unique(np.round(polygon, 9), axis=0)
-    if len(pts) == 1:
-        return bool(np.linalg.norm(point - pts[0]) <= 1e-4)
-    try:
-        hull = ConvexHull(pts)
-    except QhullError:  # collinear: a segment
-        d = pts[-1] - pts[0]
-        t = np.dot(pts - pts[0], d) / np.dot(d, d)
-        a, b = pts[0] + t.min() * d, pts[0] + t.max() * d
-        seg = b - a
-        s = np.clip(np.dot(point - a, seg) / np.dot(seg, seg), 0.0, 1.0)
-        return bool(np.linalg.norm(point - (a + s * seg)) <= 1e-4)
-    return bool(np.all(hull.equations[:, :2] @ point + hull.equations[:, 2] <= tol))
-
-
-def cop_inside(wrench: dict[str, dict[str, np.ndarray]], loaded_tol: float) -> bool:
-    """True when every foot's CoP lies in the support polygon of its loaded points."""
-    for w in wrench.values():
-        fz, pts, cop = w["fz"], w["points"], w["cop"]
-        for j in range(cop.shape[1]):
-            on = fz[:, j] > loaded_tol
-            if not on.any() or np.isnan(cop[0, j]):
-                continue
-            if not _inside(cop[:2, j], pts[:2, j, :][:, on].T):
-                return False
-    return True
-
-
-def _peaks(t: np.ndarray, y: np.ndarray, prominence: float) -> list[float]:
-    from scipy.signal import find_peaks
-
-    idx, _ = find_peaks(np.concatenate([[0.0], y, [0.0]]), prominence=prominence)
-    return [float(y[i - 1]) for i in idx]
-
-
-def cycle_loaded(pred: WalkPrediction, n_points: int) -> np.ndarray:
-    """(P, n_points) scheduled contact over the cycle: the step's, then its mirror's."""
-    m = (n_points + 1) // 2
-    step = pred.contact.loaded(m)
-    frames = [p.frame for p in pred.contact.points]
-    twin = step[[frames.index(twin_name(f)) for f in frames]]
-    return np.concatenate([step, twin[:, 1:]], axis=1)
-
-
-def revolute_dofs(sk: Skeleton) -> list[int]:
-    """Velocity indices of the rotational DOF (everything but prismatic joints)."""
-    out = []
-    for jid in range(1, sk.model.njoints):
-        j = sk.model.joints[jid]
-        if "Prismatic" not in j.shortname() and not j.shortname().startswith("JointModelP"):
-            out.extend(range(j.idx_v, j.idx_v + j.nv))
-    return out
-
-
-def _max_slip(x: np.ndarray, loaded: np.ndarray) -> float:
-    """Largest horizontal drift (m) of a point from where its contact began, (3, n, P) x."""
-    worst = 0.0
-    for i in range(loaded.shape[0]):
-        idx = np.flatnonzero(loaded[i])
-        if idx.size == 0:
-            continue
-        for run in np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1):
-            xy = x[:2, run, i]
-            worst = max(worst, float(np.max(np.hypot(*(xy - xy[:, :1])))))
-    return worst
-
-
-def summarize(pred: WalkPrediction, step: Solution, cycle: Solution,
-              wall_time: float) -> dict[str, object]:
-    """Gait figures of the step and its cycle (see docs/walking.md for the definitions)."""
-    sk, contact = pred.skeleton, pred.contact
-    names = sk.dof_names
-    T = pred.step_time
-    BW = pred.body_weight
-    # Fine grid over the cycle: motion between collocation points as the NLP saw it.
-    n_int = (cycle.t.size - 1) // 2
-    tf = np.linspace(0.0, cycle.final_time, FINE * n_int + 1)
-    s = cycle.sample(tf)
-    u = s[contact.name]
-    wf = contact.foot_wrench(s["q"], u)
-    x = contact.positions_at(s["q"])
-    xd = contact.velocities_at(s["q"], s["v"])
-    lead_side = pred.config.leading
-    fz_lead = wf[lead_side]["grf"][2] / BW
-    on = {side: wf[side]["grf"][2] / BW > LOADED_THRESHOLD_BW for side in wf}
-    both = np.logical_and(*[on[side] for side in SIDES])
-    # Scheduled contact on the fine grid: inside intervals loaded at both ends and midpoint.
-    mask = cycle_loaded(pred, cycle.t.size)
-    k = np.clip(np.searchsorted(cycle.t[::2], tf, side="right") - 1, 0, n_int - 1)
-    loaded_pts = mask[:, 2 * k] & mask[:, 2 * k + 1] & mask[:, 2 * k + 2]  # (P, n)
-    slip = np.hypot(xd[0], xd[1]).T  # (P, n)
-    revolute = revolute_dofs(sk)
-    ft = np.hypot(u[0::3], u[1::3])
-    with np.errstate(invalid="ignore", divide="ignore"):
-        ratio = np.where(u[2::3] > 1.0, ft / u[2::3], 0.0)
-    wc = contact.foot_wrench(cycle.q, cycle.controls[contact.name])
-    summary: dict[str, object] = {
-        "wall_time_s": wall_time,
-        "dof": sk.nv,
-        "nodes": pred.study.transcription.nodes,
-        "speed_m_s": pred.speed,
-        "step_length_m": pred.step_length,
-        "step_time_s": T,
-        "cadence_steps_min": 60.0 / T,
-        "stance_fraction": float(np.mean(on[lead_side][:-1])),
-        "double_support_fraction": float(np.mean(both[:-1])),
-        "peak_vertical_grf_bw": _peaks(tf, fz_lead, prominence=0.05),
-        "symmetry_residual": pred.symmetry.residual(step.q, step.v),
-        "max_penetration_m": float(max(0.0, -float(np.min(x[2])))),
-        "max_slip_speed_m_s": float(np.max(slip[loaded_pts])) if loaded_pts.any() else 0.0,
-        "max_slip_m": _max_slip(x, loaded_pts),
-        "max_friction_ratio": float(np.max(ratio)),
-        "max_joint_speed_rad_s": float(np.max(np.abs(s["v"][revolute]))),
-        "cop_inside_support": cop_inside(wc, 1e-6 * BW),
-        "joint_range_deg": {names[i]: [float(np.degrees(cycle.q[i].min())),
-                                       float(np.degrees(cycle.q[i].max()))] for i in revolute},
-        "translation_range_m": {names[i]: [float(cycle.q[i].min()), float(cycle.q[i].max())]
-                                for i in range(len(names)) if i not in revolute},
-        "body_weight_n": BW,
-        "total_mass_kg": float(sk.total_mass),
-        "leading_foot": lead_side,
-        "contact_frames": [p.frame for p in contact.points],
-        "schedule": {"foot_flat": contact.schedule.foot_flat,
-                     "heel_off": contact.schedule.heel_off,
-                     "toe_off": contact.schedule.toe_off},
-    }
-    if pred.config.name:
-        summary["name"] = pred.config.name
-    return summary
-
-
-def grf_csv(cycle: Solution, body_weight: float) -> str:
-    """Per foot force (N, world) and CoP (m) at the cycle's collocation points."""
-    buf = io.StringIO()
-    w = csv.writer(buf)
-    header = ["time_s", "cycle_percent"]
-    for side in SIDES:
-        header += [f"{side}_f{c}_n" for c in "xyz"] + [f"{side}_cop_{c}_m" for c in "xyz"]
-    header += [f"{side}_fz_bw" for side in SIDES]
-    w.writerow(header)
-    T2 = cycle.final_time
-    for j, t in enumerate(cycle.t):
-        row = [t, 100 * t / T2]
-        for side in SIDES:
-            row += list(cycle.extras[f"grf_{side}"][:, j]) + list(cycle.extras[f"cop_{side}"][:, j])
-        row += [cycle.extras[f"grf_{side}"][2, j] / body_weight for side in SIDES]
-        w.writerow(["" if np.isnan(x) else f"{x:.8g}" for x in row])
-    return buf.getvalue()
 
 
 def postprocess(pred: WalkPrediction, step: Solution, out: Path | None,
