@@ -58,6 +58,7 @@ class Study:
         starts = [base] + [perturbed_guess(self.problem, base, k)
                            for k in range(1, self.multistart + 1)]
         best: Solution | None = None
+        objectives: list[float | None] = []
         for k, start in enumerate(starts):
             if self.feasibility_first:
                 feas = self._solve_once(dataclasses.replace(self.problem, measure=Constant()),
@@ -67,11 +68,14 @@ class Study:
             sol = self._solve_once(self.problem, start,
                                    label=f"start {k}" if self.multistart else "")
             sol.summary["start"] = k
+            objectives.append(sol.objective if sol.converged else None)
             if best is None or _better(sol, best):
                 best = sol
         assert best is not None
         if self.multistart:
             best.summary["starts"] = len(starts)
+            # Objective of every start (None: not converged): the local optima it met.
+            best.summary["start_objectives"] = objectives
         if not best.converged:
             where = None
             if keep_failed is not None:
@@ -107,7 +111,7 @@ class Study:
             "worst_constraints": result.worst_constraints,
             "transcription_s": build_s,
             "nodes": nlp.info.get("nodes"),
-            "dynamics_residual": _dynamics_residual(nlp, result.x),
+            "dynamics_residual": _dynamics_residual(nlp, result.g),
         }
         return Solution(
             t=parts["t"], q=parts["q"], v=parts["v"], a=parts["a"], tau=parts["tau"],
@@ -117,16 +121,13 @@ class Study:
             iterations=result.iterations, solve_time_s=result.solve_time_s, summary=summary)
 
 
-def _dynamics_residual(nlp: NLP, x: np.ndarray) -> float:
-    """Largest equation-of-motion residual over the points (N m), unscaled."""
+def _dynamics_residual(nlp: NLP, g: np.ndarray) -> float:
+    """Largest equation-of-motion residual over the points (N m), unscaled from the solver's g."""
     scale = nlp.info.get("eom_scale_flat")
-    if scale is None:
+    if scale is None or "dynamics" not in nlp.constraint_groups:
         return float("nan")
-    import casadi as ca
-
-    g = ca.Function("g", [nlp.x], [nlp.g])(x)
-    s = nlp.constraint_groups["dynamics"]
-    return float(np.max(np.abs(np.asarray(g).reshape(-1)[s] * scale)))
+    rows = nlp.constraint_groups["dynamics"]
+    return float(np.max(np.abs(np.asarray(g).reshape(-1)[rows] * scale)))
 
 
 def _better(a: Solution, b: Solution) -> bool:

@@ -51,6 +51,8 @@ def test_multistart_finds_the_lower_of_several_local_optima(pendulum, true_motio
     best = Study(p, HermiteSimpson(40), IpoptSolver(), multistart=6, log=None).solve()
     assert best.objective == pytest.approx(min(objectives), abs=1e-6)
     assert best.summary["starts"] == 7
+    seen = {round(o, 6) for o in best.summary["start_objectives"] if o is not None}
+    assert len(seen) >= 2 and min(seen) == pytest.approx(best.objective, abs=1e-6)
 
 
 def test_infeasible_problem_fails_with_reason_and_keeps_last_iterate(pendulum, true_motion,

@@ -38,6 +38,8 @@ class SolverResult:
     """What came out of one solve: scaled x, status in IPOPT's words, counts and times."""
 
     x: np.ndarray
+    #: the constraint values g(x) at the solution (scaled, as the NLP states them)
+    g: np.ndarray
     objective: float
     status: str
     success: bool
@@ -143,7 +145,7 @@ class IpoptSolver:
         x = np.asarray(sol["x"], float).reshape(-1)
         g = np.asarray(sol["g"], float).reshape(-1)
         return SolverResult(
-            x=x, objective=float(sol["f"]), status=status,
+            x=x, g=g, objective=float(sol["f"]), status=status,
             success=bool(stats.get("success", False)) or status in SUCCESS,
             iterations=int(stats.get("iter_count", progress.iteration)),
             solve_time_s=elapsed, constraint_violation=nlp.constraint_violation(g),
