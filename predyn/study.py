@@ -37,6 +37,11 @@ class Study:
             real one from its solution.
         multistart: number of extra deterministic starts (see ``perturbed_guess``); the
             converged solution with the lowest objective wins.
+        restarts: how many times a solve that IPOPT abandoned near a feasible point (its
+            line search failed: restoration failed, search direction too small, error in the
+            step computation) is started again from its last iterate, with fresh
+            multipliers and barrier parameter. Iterations and solve time add up over the
+            restarts; ``summary["restarts"]`` counts them.
         log: where progress lines go (stdout by default; None for silence).
     """
 
@@ -45,6 +50,7 @@ class Study:
     solver: IpoptSolver = field(default_factory=IpoptSolver)
     feasibility_first: bool = False
     multistart: int = 0
+    restarts: int = 0
     log: TextIO | None = field(default_factory=lambda: sys.stdout)
 
     def solve(self, guess: GuessProvider | None = None,
@@ -87,6 +93,24 @@ class Study:
         return best
 
     def _solve_once(self, problem: Problem, guess: GuessProvider, label: str) -> Solution:
+        sol = self._solve_nlp(problem, guess, label)
+        done = 0
+        while (not sol.converged and done < self.restarts and sol.status in RESTARTABLE
+               and sol.summary["constraint_violation"] <= RESTART_MAX_VIOLATION):
+            done += 1
+            if self.log is not None and self.solver.progress_every:
+                print(f"[restart {done}] IPOPT stopped: {sol.summary['reason']}; starting "
+                      f"again from its last iterate", file=self.log)
+            again = self._solve_nlp(problem, sol.resampled_guess(sol.final_time),
+                                    label=f"restart {done}")
+            again.iterations += sol.iterations
+            again.solve_time_s += sol.solve_time_s
+            sol = again
+        if done:
+            sol.summary["restarts"] = done
+        return sol
+
+    def _solve_nlp(self, problem: Problem, guess: GuessProvider, label: str) -> Solution:
         t0 = time.perf_counter()
         nlp = self.transcription.transcribe(problem, guess)
         build_s = time.perf_counter() - t0
@@ -101,8 +125,11 @@ class Study:
                      build_s: float) -> Solution:
         parts = nlp.unpack(result.x)
         controls = {e.name: parts[e.name] for e in problem.forces}
-        # The objective in the measure's physical units (the NLP saw it divided by a nominal).
-        objective = float(result.objective) * float(nlp.info["objective_nominal"])
+        # The objective in the measure's physical units (the NLP saw it divided by a nominal,
+        # plus any regularization of the transcription, which is reported apart).
+        reg = nlp.info.get("regularization")
+        reg_value = float(reg(result.x)) if reg is not None else 0.0
+        objective = (float(result.objective) - reg_value) * float(nlp.info["objective_nominal"])
         sk = problem.skeleton
         summary = {
             "measure": problem.measure.name,
@@ -113,12 +140,21 @@ class Study:
             "nodes": nlp.info.get("nodes"),
             "dynamics_residual": _dynamics_residual(nlp, result.g),
         }
+        if reg is not None:
+            summary["midpoint_smoothing"] = reg_value
         return Solution(
             t=parts["t"], q=parts["q"], v=parts["v"], a=parts["a"], tau=parts["tau"],
             dof_names=list(sk.dof_names), tau_names=problem.tau_names, controls=controls,
             model_path=str(sk.path) if sk.path else None, root=sk.root,
             converged=result.success, status=result.status, objective=objective,
             iterations=result.iterations, solve_time_s=result.solve_time_s, summary=summary)
+
+
+#: IPOPT stops that a restart from the last iterate can get past: the line search failed.
+RESTARTABLE = {"Restoration_Failed", "Search_Direction_Becomes_Too_Small",
+               "Error_In_Step_Computation"}
+#: Largest scaled constraint violation of a last iterate worth restarting from.
+RESTART_MAX_VIOLATION = 1e-2
 
 
 def _dynamics_residual(nlp: NLP, g: np.ndarray) -> float:

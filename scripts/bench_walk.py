@@ -10,7 +10,11 @@ Usage::
 * warm start: the speed changed by +0.05 m/s (step length kept), started from the previous
   solution stretched to the new step time (``Solution.resampled_guess``);
 * mesh sweep: the sagittal walk with 10/20/40 intervals (variables, iterations, solve time);
-* ``--full55``: the 55-DOF walk (configs/walk.yaml) once, with the nodes of that config.
+* ``--full55``: the 55-DOF walk exactly as the README runs it (``predyn predict
+  configs/walk.yaml`` in a fresh process: sagittal stage, then the 55-DOF solve), then a
+  warm-started 55-DOF re-solve at +0.05 m/s from its solution.
+
+Peak memory is the largest resident set of the child processes so far (``ru_maxrss``).
 
 Prints a table and, last, one JSON line with every figure.
 """
@@ -20,6 +24,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -66,6 +71,18 @@ def _solve(path: Path, out: Path, guess_from=None, speed: float | None = None): 
     return sol, time.perf_counter() - t0
 
 
+def _cli(path: Path, out: Path) -> tuple[float, int, dict, float]:
+    """``predyn predict path --out out`` in a fresh process: wall s, exit code, summary, MB."""
+    t0 = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-m", "predyn", "predict", str(path), "--out",
+                           str(out), "--quiet", "--no-html"], capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    summary = json.loads((out / "summary.json").read_text()) if (out / "summary.json").is_file() \
+        else {}
+    rss_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0
+    return wall, proc.returncode, summary, rss_mb
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--nodes", type=int, nargs="*", default=[10, 20, 40])
@@ -78,14 +95,14 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmpdir:
         tmp = Path(tmpdir)
         path = _config(sag, tmp, **{"solver.max_iterations": args.max_iter})
-        t0 = time.perf_counter()
-        proc = subprocess.run([sys.executable, "-m", "predyn", "predict", str(path), "--out",
-                               str(tmp / "cold"), "--quiet"], capture_output=True, text=True)
-        cold = time.perf_counter() - t0
+        cold, rc, summ, rss = _cli(path, tmp / "cold")
         figures["cold_wall_s"] = cold
-        figures["cold_exit"] = proc.returncode
-        rows.append(("cold CLI (sagittal)", "-", "-", f"{cold:.1f}",
-                     "ok" if proc.returncode == 0 else f"exit {proc.returncode}"))
+        figures["cold_exit"] = rc
+        figures["cold_iterations"] = summ.get("iterations")
+        figures["cold_peak_rss_mb"] = rss
+        rows.append(("cold CLI (sagittal)", str(summ.get("iterations", "-")),
+                     f"{summ.get('solve_time_s', float('nan')):.1f}", f"{cold:.1f}",
+                     "ok" if rc == 0 else f"exit {rc}"))
 
         first, wall = _solve(path, tmp / "repeat")
         figures["repeat"] = {"wall_s": wall, "solve_s": first.solve_time_s,
@@ -122,13 +139,30 @@ def main() -> int:
         if args.full55:
             p = _config(ROOT / "configs" / "walk.yaml", tmp,
                         **{"solver.max_iterations": args.max_iter})
-            sol, wall = _solve(p, tmp / "h55")
-            figures["human55"] = {"nodes": sol.summary.get("nodes"),
-                                  "iterations": sol.iterations, "solve_s": sol.solve_time_s,
-                                  "wall_s": wall, "converged": sol.converged,
-                                  "s_per_iteration": sol.solve_time_s / max(sol.iterations, 1)}
-            rows.append((f"human55 N={sol.summary.get('nodes')}", str(sol.iterations),
-                         f"{sol.solve_time_s:.1f}", f"{wall:.1f}", str(sol.converged)))
+            wall, rc, summ, rss = _cli(p, tmp / "h55")
+            its = summ.get("iterations") or 0
+            figures["human55"] = {"nodes": summ.get("nodes"), "iterations": its,
+                                  "solve_s": summ.get("solve_time_s"), "wall_s": wall,
+                                  "exit": rc, "converged": summ.get("converged"),
+                                  "status": summ.get("status"), "objective": summ.get("objective"),
+                                  "s_per_iteration": (summ.get("solve_time_s") or 0) / max(its, 1),
+                                  "peak_rss_mb": rss}
+            rows.append((f"human55 N={summ.get('nodes')} (CLI)", str(its),
+                         f"{summ.get('solve_time_s', float('nan')):.1f}", f"{wall:.1f}",
+                         str(summ.get("converged"))))
+            if summ.get("converged"):
+                from predyn.solution import Solution
+
+                v55 = float(summ["speed_m_s"]) + 0.05
+                p2 = _config(ROOT / "configs" / "walk.yaml", tmp, speed=v55,
+                             **{"solver.max_iterations": args.max_iter})
+                warm, wall = _solve(p2, tmp / "h55warm", guess_from=Solution.load(tmp / "h55"))
+                figures["human55_warm_start"] = {
+                    "speed_m_s": v55, "wall_s": wall, "solve_s": warm.solve_time_s,
+                    "iterations": warm.iterations, "converged": warm.converged,
+                    "s_per_iteration": warm.solve_time_s / max(warm.iterations, 1)}
+                rows.append((f"human55 warm {v55:.2f} m/s", str(warm.iterations),
+                             f"{warm.solve_time_s:.1f}", f"{wall:.1f}", str(warm.converged)))
 
     print(f"{'run':28s} {'iter':>6s} {'solve s':>8s} {'wall s':>8s}  converged")
     for r in rows:

@@ -42,6 +42,10 @@ def test_predict_case1_writes_outputs(tmp_path, capsys):
      "boundary_conditions.0.q", "expected 1 values"),
     (lambda t: t.replace(str(MODELS / "pendulum.urdf"), "/nonexistent/robot.urdf"), "model",
      "not found"),
+    (lambda t: t + "solver:\n  ipopt: {mumps_pivot_orderr: 5}\n",
+     "solver.ipopt.mumps_pivot_orderr", "unknown option"),
+    (lambda t: t + "solver:\n  ipopt: {mumps_pivot_order: 9}\n",
+     "solver.ipopt.mumps_pivot_order", "out of its range"),
 ])
 def test_bad_input_is_one_line_naming_file_and_key_exit_2(tmp_path, capsys, edit, key,
                                                           expected):

@@ -67,3 +67,38 @@ def test_infeasible_problem_fails_with_reason_and_keeps_last_iterate(pendulum, t
     assert "infeasib" in str(err.value).lower() or "restoration" in str(err.value).lower()
     kept = Solution.load(tmp_path / "failed")
     assert not kept.converged and kept.q.shape == (1, 41)
+
+
+class _FailsFirst(IpoptSolver):
+    """IPOPT that gives up after a few iterations on its first solve, reporting a failed line
+    search (what a restart is for); later solves run normally."""
+
+    calls: int = 0
+
+    def solve(self, nlp):  # noqa: ANN001, ANN201
+        type(self).calls += 1
+        if type(self).calls > 1:
+            return super().solve(nlp)
+        import dataclasses
+
+        result = dataclasses.replace(self, max_iterations=3).solve_plain(nlp)
+        return dataclasses.replace(result, status="Restoration_Failed", success=False)
+
+    def solve_plain(self, nlp):  # noqa: ANN001, ANN201
+        return IpoptSolver.solve(self, nlp)
+
+
+@pytest.mark.parametrize("restarts", [0, 1])
+def test_restart_from_the_last_iterate_after_a_failed_line_search(pendulum, true_motion,
+                                                                 restarts):
+    p = _problem(pendulum, true_motion, 0.43)
+    _FailsFirst.calls = 0
+    direct = Study(p, HermiteSimpson(30), IpoptSolver(), log=None).solve()
+    sol = Study(p, HermiteSimpson(30), _FailsFirst(), restarts=restarts, log=None).solve()
+    if restarts == 0:
+        assert not sol.converged and sol.status == "Restoration_Failed"
+        assert "restarts" not in sol.summary
+        return
+    assert sol.converged and sol.summary["restarts"] == 1
+    assert sol.objective == pytest.approx(direct.objective, rel=1e-6)
+    assert sol.iterations > 3  # the failed attempt's 3 iterations are counted too

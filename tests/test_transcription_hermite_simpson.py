@@ -73,3 +73,32 @@ def test_scaling_changes_neither_the_feasible_set_nor_the_optimum(pendulum, true
     assert on.converged and off.converged
     assert off.objective == pytest.approx(on.objective, rel=1e-6)
     assert np.allclose(off.q, on.q, atol=1e-6)
+
+
+def test_midpoint_smoothing_is_reported_apart_from_the_measure(pendulum, true_motion):
+    """The smoothing term pulls midpoint torques toward their nodes' mean; the solution's
+    objective is the measure alone, recomputed here from the torques by Simpson's rule."""
+    problem = _pendulum_problem(pendulum, true_motion, 0.43)
+    plain = Study(problem, HermiteSimpson(20), IpoptSolver(), log=None).solve()
+    smooth = Study(problem, HermiteSimpson(20, midpoint_smoothing=10.0), IpoptSolver(),
+                   log=None).solve()
+    assert plain.converged and smooth.converged
+    assert "midpoint_smoothing" not in plain.summary
+    assert smooth.summary["midpoint_smoothing"] > 0.0
+
+    def simpson(sol):
+        y = sol.tau[0] ** 2
+        h = np.diff(sol.t[::2])
+        return float(np.sum(h / 6 * (y[0:-1:2] + 4 * y[1::2] + y[2::2])))
+
+    def deviation(sol):
+        tau = sol.tau[0]
+        return np.max(np.abs(tau[1::2] - (tau[0:-1:2] + tau[2::2]) / 2))
+
+    assert smooth.objective == pytest.approx(simpson(smooth), rel=1e-8)
+    assert plain.objective == pytest.approx(simpson(plain), rel=1e-8)
+    # a smoother torque costs a little more effort, and deviates less from the node means
+    assert smooth.objective >= plain.objective * (1 - 1e-9)
+    assert deviation(smooth) < deviation(plain)
+    with pytest.raises(ValueError, match="midpoint_smoothing"):
+        HermiteSimpson(20, midpoint_smoothing=-1.0)

@@ -54,11 +54,85 @@ def test_nlp_is_well_posed(tmp_path: Path) -> None:
     A = np.asarray(J(x).full())[eq][:, free]
     sv = np.linalg.svd(A, compute_uv=False)
     assert sv[-1] > 1e-9 * sv[0]
+    # the lateral force row, ~0 in the guess, is scaled by the body weight, not by 1 N
+    ty = pred.skeleton.dof_names.index("pelvis_ty")
+    weight = pred.skeleton.total_mass * 9.81
+    assert nlp.info["eom_scale_flat"][ty] == pytest.approx(weight, rel=1e-6)
+
+
+def test_toes_of_a_rigid_foot_guess_stay_above_the_metatarsals(tmp_path: Path) -> None:
+    """settle_toes: where the straight toe tip is below the metatarsals, it is raised to them."""
+    from predyn.studies.walk_guess import settle_toes
+
+    pred = _prediction(tmp_path, nodes=4)
+    t = np.linspace(0, pred.step_time, 201)
+    q = walk.kinematic_guess(pred)(t)["q"]
+    names = pred.skeleton.dof_names
+    toes = [names.index(f"{side}_toe_flexion") for side in ("left", "right")]
+    q[toes] = 0.0
+    frames = [p.frame for p in pred.contact.points]
+
+    def gap(q: np.ndarray, side: str) -> np.ndarray:
+        z = pred.contact.positions_at(q)[2]
+        return z[:, frames.index(f"{side}_toe")] - z[:, [frames.index(f"{side}_met1"),
+                                                         frames.index(f"{side}_met5")]].min(1)
+
+    settled = settle_toes(pred, q, ["left", "right"])
+    for side, i in zip(("left", "right"), toes, strict=True):
+        low = gap(q, side) < 0
+        assert low.any() and not low.all()
+        np.testing.assert_allclose(gap(settled, side)[low], 0.0, atol=1e-9)
+        assert np.all(settled[i][~low] == 0.0) and np.all(settled[i][low] > 0.0)
+        # continuous in time: no jump at the switches on this fine grid
+        assert np.max(np.abs(np.diff(settled[i]))) < np.radians(3.0)
 
 
 @pytest.mark.skipif(not os.environ.get("PREDYN_SLOW"), reason="minutes; set PREDYN_SLOW=1")
-def test_solve_converges(tmp_path: Path) -> None:
-    pred = _prediction(tmp_path, nodes=12, max_iterations=3000)
-    step = pred.study.solve(walk.kinematic_guess(pred))
+def test_shipped_config_converges(tmp_path: Path) -> None:
+    """configs/walk.yaml as the README runs it: sagittal stage, then the 55-DOF solve."""
+    data = yaml.safe_load((ROOT / "configs" / "walk.yaml").read_text())
+    data["model"] = str(HUMAN55)
+    data["solver"]["progress_every"] = 0
+    path = tmp_path / "walk55.yaml"
+    path.write_text(yaml.safe_dump(data))
+    cfg = load_config(path)
+    step = walk.run(cfg, tmp_path / "out", log=None)
     assert step.converged, step.status
-    assert step.summary["dynamics_residual"] < 1e-6
+    s = step.summary
+    weight = s["body_weight_n"]
+    # IPOPT's constr_viol_tol (1e-4) on EOM rows scaled by at most ~2 body weights
+    assert s["dynamics_residual"] < 1e-4 * 2 * weight
+    assert s["symmetry_residual"] < 1e-6
+    assert s["max_penetration_m"] < 2e-3
+    assert s["max_friction_ratio"] <= cfg.contact.mu + 1e-6
+    assert s["cop_inside_support"] is True
+
+
+
+
+def test_joint_ranges_narrow_a_dof_and_its_twin(tmp_path: Path) -> None:
+    from predyn.errors import ConfigError
+
+    data = yaml.safe_load((ROOT / "configs" / "walk.yaml").read_text())
+    data["model"] = str(HUMAN55)
+    data["transcription"] = {"nodes": 4}
+    data["joint_ranges"] = {"left_shoulder_abduction": [-10.0, 30.0]}
+    path = tmp_path / "w.yaml"
+    path.write_text(yaml.safe_dump(data))
+    pred = walk.build(load_config(path), tmp_path / "out", log=None)
+    names = pred.skeleton.dof_names
+    b = pred.problem.bounds
+    for side in ("left", "right"):
+        i = names.index(f"{side}_shoulder_abduction")
+        assert (b.q_lower[i], b.q_upper[i]) == pytest.approx((np.radians(-10), np.radians(30)))
+    # the sagittal stage keeps only the ranges of DOF it has
+    stage = walk.sagittal_stage_config(pred.config, pred)
+    assert stage.joint_ranges == {}
+    for ranges, expected in (({"left_elbow_twist": [0, 1]}, "no DOF"),
+                             ({"left_shoulder_abduction": [30, -10]}, "lower < upper"),
+                             ({"left_shoulder_abduction": [-90, 30]}, "inside the model")):
+        data["joint_ranges"] = ranges
+        path.write_text(yaml.safe_dump(data))
+        with pytest.raises(ConfigError, match=expected) as err:
+            walk.build(load_config(path), tmp_path / "out", log=None)
+        assert f"joint_ranges.{next(iter(ranges))}" in str(err.value)

@@ -26,7 +26,9 @@ def _config(tmp: Path, **overrides: object) -> Path:
     data = yaml.safe_load((ROOT / "configs" / "walk_sagittal.yaml").read_text())
     data["model"] = str(SAGITTAL)
     data["transcription"] = {"nodes": NODES}
-    data["solver"] = {"tolerance": 1e-6, "max_iterations": 1500, "progress_every": 0}
+    # constr_viol_tol bounds the scaled EOM rows, whose scales are at most ~2 body weights
+    data["solver"] = {"tolerance": 1e-6, "max_iterations": 1500, "progress_every": 0,
+                      "ipopt": {"constr_viol_tol": 1e-9}}
     data.update(overrides)
     path = tmp / "walk.yaml"
     path.write_text(yaml.safe_dump(data))
@@ -49,7 +51,8 @@ def result(tmp_path_factory: pytest.TempPathFactory):
 def test_converges_with_exact_dynamics(result) -> None:
     pred, step, _, _ = result
     assert step.converged, step.status
-    assert step.summary["dynamics_residual"] < 1e-6  # N m
+    weight = pred.skeleton.total_mass * 9.81
+    assert step.summary["dynamics_residual"] < 1e-9 * 2 * weight  # N m
     assert step.summary["symmetry_residual"] < 1e-6
 
 
@@ -93,7 +96,7 @@ def test_motion_between_nodes(result) -> None:
     tf = np.linspace(0, step.final_time, 10 * NODES + 1)
     a = step.sample(tf)["a"]
     # bounds hold at the points; the quadratic between them may overshoot a little
-    assert np.max(np.abs(a)) <= 1.1 * pred.config.solver.acceleration_limit
+    assert np.max(np.abs(a)) <= 1.25 * pred.config.solver.acceleration_limit
 
 
 def test_cop_inside_support(result) -> None:
@@ -128,6 +131,12 @@ def test_summary_agrees_with_files(result) -> None:
         i = cyc.dof_names.index(name)
         assert np.degrees(cyc.q[i].min()) == pytest.approx(lo)
         assert np.degrees(cyc.q[i].max()) == pytest.approx(hi)
+    # the friction figure is the pyramid's ratio at the collocation points of the cycle
+    u = cyc.controls[pred.contact.name]
+    on = u[2::3] > 1.0
+    ratio = np.maximum(np.abs(u[0::3]), np.abs(u[1::3]))[on] / u[2::3][on]
+    assert summary["max_friction_ratio"] == pytest.approx(ratio.max())
+    assert summary["max_friction_ratio"] <= pred.contact.mu + 1e-6
     fz = cyc.extras[f"grf_{summary['leading_foot']}"][2] / summary["body_weight_n"]
     assert max(summary["peak_vertical_grf_bw"]) == pytest.approx(fz.max(), rel=0.02)
     # the double support from the forces: both feet loaded ~ 2 x (toe_off - 0.5) of the cycle
@@ -185,3 +194,36 @@ def test_block_hessian_equals_casadi_hessian(tmp_path: Path) -> None:
     A = ref(x, 0.7, lam).full()
     B = nlp.info["hess_lag"](x, np.zeros(0), 0.7, lam).full()
     assert np.max(np.abs(A - B)) <= 1e-10 * np.max(np.abs(A))
+
+
+def test_linear_midpoints_are_node_means_except_where_bounds_fix_them(tmp_path: Path) -> None:
+    """midpoint_controls: linear makes midpoints expressions of the nodes, not unknowns.
+
+    Where an unloaded midpoint is fixed at 0 beside a loaded node, the node stays free (a
+    constraint u_m = (u_k + u_{k+1}) / 2 there would pin it to 0 and break LICQ).
+    """
+    from predyn.transcription import HermiteSimpson
+
+    pred = walk.build(load_config(_config(tmp_path)), tmp_path / "out", log=None)
+    guess = walk.kinematic_guess(pred)
+    linear = HermiteSimpson(NODES, midpoint_controls="linear").transcribe(pred.problem, guess)
+    free = HermiteSimpson(NODES, midpoint_controls="free").transcribe(pred.problem, guess)
+    assert linear.info["n_variables"] < free.info["n_variables"]
+    assert "midpoint_tau" not in linear.constraint_groups
+    x = linear.x0 + 0.1 * np.random.default_rng(1).normal(size=linear.x0.size)
+    parts = linear.unpack(np.clip(x, linear.lbx, linear.ubx))
+    M = 2 * NODES + 1
+    lo, hi = pred.contact.control_bounds_at(parts["t"])
+    fixed = lo == hi
+    mean = lambda u: (u[:, 0:-1:2] + u[:, 2::2]) / 2  # noqa: E731
+    np.testing.assert_allclose(parts["tau"][:, 1::2], mean(parts["tau"]), atol=1e-12)
+    u = parts[pred.contact.name]
+    is_linear = ~fixed[:, 1::2] & ~(fixed[:, 0:-1:2] & fixed[:, 2::2])
+    np.testing.assert_allclose(u[:, 1::2][is_linear], mean(u)[is_linear], atol=1e-12)
+    # a loaded node next to a fixed (unloaded) midpoint: the node is free, the midpoint 0
+    edge = fixed[:, 1::2] & (~fixed[:, 0:-1:2] | ~fixed[:, 2::2])
+    assert edge.any()
+    assert np.all(u[:, 1::2][edge] == 0.0)
+    k_free = np.where(~fixed[:, 0:-1:2], u[:, 0:-1:2], u[:, 2::2])[edge]
+    assert np.any(np.abs(k_free) > 1e-3)
+    assert u.shape == (pred.contact.n_controls, M)

@@ -6,7 +6,17 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    PrivateAttr,
+    StrictFloat,
+    StrictInt,
+    StrictStr,
+    field_validator,
+    model_validator,
+)
 
 from predyn.config.loader import register_schema
 
@@ -104,6 +114,9 @@ class SolverConfig(Strict):
     feasibility_first: bool = False
     multistart: Annotated[int, Field(ge=0, le=50)] = 0
     progress_every: Annotated[int, Field(ge=0)] = 10
+    #: further IPOPT options, passed as they are (``{mumps_pivot_order: 5}``); each is
+    #: checked by IPOPT itself when the config is read
+    ipopt: dict[str, StrictStr | StrictInt | StrictFloat] = {}
 
 
 @register_schema("trajectory")

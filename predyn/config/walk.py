@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, StrictFloat, StrictInt, StrictStr, model_validator
 
 from predyn.config.loader import register_schema
 from predyn.config.trajectory import PositiveFloat, Strict
@@ -77,7 +77,10 @@ class WalkTranscriptionConfig(Strict):
     method: Literal["hermite-simpson"] = "hermite-simpson"
     nodes: Annotated[int, Field(ge=4, le=200)] = 20
     #: tau and contact forces at interval midpoints: "linear" (mean of the nodes) or "free"
-    midpoint_controls: Literal["free", "linear"] = "linear"
+    midpoint_controls: Literal["free", "linear"] = "free"
+    #: weight of the penalty on free midpoint controls leaving the mean of their nodes
+    #: (HermiteSimpson's midpoint_smoothing; 0: off)
+    midpoint_smoothing: Annotated[float, Field(ge=0.0)] = 1.0
     #: assemble the exact Hessian from per-point inverse-dynamics Hessians (see HermiteSimpson)
     block_hessian: bool = True
 
@@ -92,6 +95,12 @@ class WalkSolverConfig(Strict):
     #: "pattern": the kinematic gait pattern; "sagittal": solve the walk on the sagittal
     #: model first (from the pattern) and start from its motion (see docs/walking.md)
     initial_guess: Literal["pattern", "sagittal"] = "pattern"
+    #: restarts from the last iterate when IPOPT's line search fails near a feasible point
+    #: (see predyn.study.Study)
+    restarts: Annotated[int, Field(ge=0, le=10)] = 2
+    #: further IPOPT options, passed as they are (``{mumps_pivot_order: 5}``); each is
+    #: checked by IPOPT itself when the config is read
+    ipopt: dict[str, StrictStr | StrictInt | StrictFloat] = {}
 
 
 @register_schema("walk")
@@ -106,6 +115,10 @@ class WalkConfig(Strict):
     leading: Literal["left", "right"] = "right"
     contact: ContactConfig = ContactConfig()
     loads: list[LoadConfig] = []
+    #: joint ranges narrower than the model's, in degrees (rotations) or metres
+    #: (translations): declared information about the task, e.g. arms at the sides. Each
+    #: applies to the named DOF and to its left-right twin (the step is symmetric).
+    joint_ranges: dict[str, tuple[float, float]] = {}
     measure: Literal["effort", "torque-square"] | WalkMeasureConfig = "effort"
     transcription: WalkTranscriptionConfig = WalkTranscriptionConfig()
     solver: WalkSolverConfig = WalkSolverConfig()

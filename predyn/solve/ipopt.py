@@ -3,8 +3,11 @@ last iterate."""
 
 from __future__ import annotations
 
+import contextlib
+import os
 import sys
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import TextIO
 
@@ -30,7 +33,39 @@ REASONS = {
     "Invalid_Number_Detected": "NaN or Inf in a function or derivative",
     "User_Requested_Stop": "stopped by request",
     "Not_Enough_Degrees_Of_Freedom": "more equality constraints than unknowns",
+    "Invalid_Option": "an IPOPT option is unknown or has a value IPOPT refuses",
 }
+
+
+def invalid_ipopt_options(options: dict[str, object]) -> list[tuple[str, str]]:
+    """(name, message) of every option IPOPT refuses, each tried on a one-variable NLP."""
+    x = ca.MX.sym("x")
+    bad = []
+    for name, value in options.items():
+        try:
+            with _quiet_stdout():  # IPOPT prints its own complaint about a bad value
+                ca.nlpsol("option_check", "ipopt", {"x": x, "f": x**2},
+                          {"ipopt": {"print_level": 0, "sb": "yes", name: value},
+                           "print_time": False})
+        except RuntimeError as exc:
+            why = "unknown option" if "No such IPOPT option" in str(exc) else \
+                "a value of the wrong type or out of its range"
+            bad.append((name, f"IPOPT refused {name}: {value!r} ({why})"))
+    return bad
+
+
+@contextlib.contextmanager
+def _quiet_stdout() -> Iterator[None]:
+    """Silence what C++ code writes to file descriptor 1 inside the block."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 1)
+            yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
 
 
 @dataclass

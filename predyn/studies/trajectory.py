@@ -18,6 +18,7 @@ from predyn.simulation import ReferenceMotion, simulate, sine_torque
 from predyn.skeleton import Skeleton
 from predyn.solution import Solution
 from predyn.solve import IpoptSolver
+from predyn.solve.ipopt import invalid_ipopt_options
 from predyn.study import Study
 from predyn.task import (
     BoundaryCondition,
@@ -65,6 +66,7 @@ def errors_against(solution: Solution, reference: ReferenceMotion) -> RelativeEr
 
 def build(cfg: TrajectoryConfig, log: TextIO | None = sys.stdout) -> Prediction:
     file = str(config_path(cfg))
+    check_ipopt_options(cfg.solver.ipopt, file)
     model_path = (config_path(cfg).parent / cfg.model).resolve()
     try:
         skeleton = Skeleton.from_urdf(model_path, root=cfg.root)
@@ -140,9 +142,18 @@ def build(cfg: TrajectoryConfig, log: TextIO | None = sys.stdout) -> Prediction:
     s = cfg.solver
     study = Study(problem, HermiteSimpson(cfg.transcription.nodes),
                   IpoptSolver(tolerance=s.tolerance, max_iterations=s.max_iterations,
-                              hessian=s.hessian, progress_every=s.progress_every if log else 0),
+                              hessian=s.hessian, progress_every=s.progress_every if log else 0,
+                              options=dict(s.ipopt)),
                   feasibility_first=s.feasibility_first, multistart=s.multistart, log=log)
     return Prediction(cfg, study, reference)
+
+
+def check_ipopt_options(options: dict[str, object], file: str) -> None:
+    """Raise a :class:`ConfigError` at ``solver.ipopt.<name>`` for an option IPOPT refuses."""
+    bad = invalid_ipopt_options(options)
+    if bad:
+        name, message = bad[0]
+        raise ConfigError(message, file=file, key=f"solver.ipopt.{name}")
 
 
 def build_measure(measures: list[MeasureConfig], names: list[str],

@@ -36,6 +36,7 @@ from predyn.skeleton import Skeleton, twin_name
 from predyn.solution import Solution
 from predyn.solution.cycle import full_cycle
 from predyn.solve import IpoptSolver
+from predyn.studies.trajectory import check_ipopt_options
 from predyn.studies.walk_guess import SIDES, guess_from, kinematic_guess
 from predyn.studies.walk_summary import grf_csv, summarize
 from predyn.study import Study
@@ -51,6 +52,12 @@ from predyn.task.loads import PointLoad, add_loads
 from predyn.task.symmetry import MirrorSymmetry
 from predyn.transcription import HermiteSimpson
 from predyn.transcription.hermite_simpson import interpolate_quadratic
+
+#: IPOPT options of every walk unless the config's ``solver.ipopt`` says otherwise. MUMPS
+#: with METIS nested dissection: on the 55-DOF KKT system its factorization has ~10x fewer
+#: delayed pivots than with the default (AMF) ordering and takes ~0.8 s instead of ~1.2 s per
+#: iteration (docs/walking.md).
+WALK_IPOPT_OPTIONS: dict[str, object] = {"mumps_pivot_order": 5}
 
 
 @dataclass
@@ -98,6 +105,7 @@ def build(cfg: WalkConfig, out: Path | None = None,
           log: TextIO | None = sys.stdout) -> WalkPrediction:
     """Assemble the problem and the study of a walk config (see the module docstring)."""
     file = str(config_path(cfg))
+    check_ipopt_options(cfg.solver.ipopt, file)
     skeleton = load_skeleton(cfg, out)
     model = skeleton.model
     names = skeleton.dof_names
@@ -152,6 +160,7 @@ def build(cfg: WalkConfig, out: Path | None = None,
     actuated = np.flatnonzero(np.isfinite(skeleton.effort_limits))
     bounds = Bounds.from_skeleton(skeleton, actuated,
                                   acceleration_limit=cfg.solver.acceleration_limit)
+    narrow_joint_ranges(skeleton, bounds, cfg.joint_ranges, file)
     mc = cfg.measure_config()
     weights = None
     if mc.joint_weights is not None:
@@ -172,15 +181,48 @@ def build(cfg: WalkConfig, out: Path | None = None,
     s = cfg.solver
     study = Study(problem, HermiteSimpson(cfg.transcription.nodes,
                                           midpoint_controls=cfg.transcription.midpoint_controls,
-                                          block_hessian=cfg.transcription.block_hessian),
+                                          block_hessian=cfg.transcription.block_hessian,
+                                          midpoint_smoothing=cfg.transcription.midpoint_smoothing),
                   IpoptSolver(tolerance=s.tolerance, max_iterations=s.max_iterations,
                               hessian=s.hessian, progress_every=s.progress_every if log else 0,
                               # with the block Hessian, expanding f and g to SX costs more
                               # set-up time than it saves in evaluations
-                              expand=False if cfg.transcription.block_hessian else None),
-                  log=log)
+                              expand=False if cfg.transcription.block_hessian else None,
+                              options={**WALK_IPOPT_OPTIONS, **cfg.solver.ipopt}),
+                  restarts=cfg.solver.restarts, log=log)
     return WalkPrediction(cfg, skeleton, problem, study, contact, symmetry, mirror, speed,
                           step_length, step_time, body_weight)
+
+
+def narrow_joint_ranges(skeleton: Skeleton, bounds: Bounds,
+                        ranges: dict[str, tuple[float, float]], file: str) -> None:
+    """Apply the config's ``joint_ranges`` (deg for rotations, m for translations) to q bounds.
+
+    Each range must lie inside the model's own range; it applies to the DOF and its twin.
+    """
+    from predyn.studies.walk_summary import revolute_dofs
+
+    names = skeleton.dof_names
+    rotational = set(revolute_dofs(skeleton))
+    for name, (lo, hi) in ranges.items():
+        key = f"joint_ranges.{name}"
+        if name not in names:
+            raise ConfigError(f"model has no DOF {name!r}", file=file, key=key)
+        if not lo < hi:
+            raise ConfigError(f"expected [lower, upper] with lower < upper, got [{lo}, {hi}]",
+                              file=file, key=key)
+        for dof in {name, twin_name(name)} & set(names):
+            i = names.index(dof)
+            unit = np.radians if i in rotational else (lambda x: x)
+            a, b = float(unit(lo)), float(unit(hi))
+            if a < bounds.q_lower[i] - 1e-9 or b > bounds.q_upper[i] + 1e-9:
+                span = [bounds.q_lower[i], bounds.q_upper[i]]
+                if i in rotational:
+                    span = [float(np.degrees(x)) for x in span]
+                raise ConfigError(f"expected a range inside the model's "
+                                  f"[{span[0]:.4g}, {span[1]:.4g}] of {dof}, got "
+                                  f"[{lo}, {hi}]", file=file, key=key)
+            bounds.q_lower[i], bounds.q_upper[i] = a, b
 
 
 # -- initial guess --------------------------------------------------------------------------
@@ -202,6 +244,14 @@ def sagittal_stage_config(cfg: WalkConfig, pred: WalkPrediction) -> WalkConfig:
     data["model"] = GeneratedModel(kind="sagittal")
     data["contact"]["forefoot_points"] = keep
     data["loads"] = [ld for ld in data["loads"] if ld["segment"] in ("pelvis", "torso")]
+    # Joint ranges of DOF the sagittal model has (its URDF names them).
+    import re
+
+    from predyn.skeleton import human55
+
+    sagittal = set(re.findall(r'<joint name="([^"]+)" type="(?:revolute|prismatic)"',
+                              human55.build_sagittal(cfg.subject.stature, cfg.subject.mass)))
+    data["joint_ranges"] = {k: v for k, v in data["joint_ranges"].items() if k in sagittal}
     data["solver"]["initial_guess"] = "pattern"
     data["name"] = f"{cfg.name or 'walk'} (sagittal stage)"
     stage = WalkConfig.model_validate(data)

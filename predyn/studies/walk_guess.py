@@ -124,20 +124,42 @@ def complete_guess(pred: WalkPrediction, q: np.ndarray, v: np.ndarray, a: np.nda
 def guess_from(pred: WalkPrediction, other: Solution):  # noqa: ANN201 - a GuessProvider
     """A guess for ``pred`` from another model's solution: DOF and contact points by name.
 
-    DOF the other model lacks are 0; forces of points it lacks are 0; tau by inverse
-    dynamics of this model (:func:`complete_guess`).
+    DOF the other model lacks are 0, except the toe joints of a model whose foot is rigid
+    (the sagittal stage): they are bent so that the toe tip does not go below the
+    metatarsals (:func:`settle_toes`), with speeds and accelerations from central differences
+    in time. Forces of points the other
+    model lacks are 0; tau by inverse dynamics of this model (:func:`complete_guess`).
     """
     names = pred.skeleton.dof_names
     rows = [(i, other.dof_names.index(n)) for i, n in enumerate(names) if n in other.dof_names]
     other_frames = list(other.summary.get("contact_frames", []))
     frames = [p.frame for p in pred.contact.points]
+    toes = [side for side in SIDES if f"{side}_toe_flexion" in names
+            and f"{side}_toe_flexion" not in other.dof_names
+            and f"{side}_toe" in frames]
+    T = float(other.t[-1])
 
-    def provider(times: np.ndarray) -> dict[str, np.ndarray]:
-        s = other.sample(np.asarray(times, dtype=float))
-        M = len(times)
-        q, v, a = (np.zeros((len(names), M)) for _ in range(3))
+    def q_at(times: np.ndarray) -> tuple[np.ndarray, ...]:
+        s = other.sample(np.clip(times, 0.0, T))
+        q, v, a = (np.zeros((len(names), len(times))) for _ in range(3))
         for i, k in rows:
             q[i], v[i], a[i] = s["q"][k], s["v"][k], s["a"][k]
+        return settle_toes(pred, q, toes), v, a, s
+
+    def provider(times: np.ndarray) -> dict[str, np.ndarray]:
+        times = np.asarray(times, dtype=float)
+        M = len(times)
+        q, v, a, s = q_at(times)
+        if toes:
+            # Differences over the spacing of the points: the toe angle has a kink where the
+            # tip reaches the metatarsals, and a tiny step would turn it into a spike of
+            # acceleration.
+            h = float(np.min(np.diff(times))) if M > 1 else 0.01 * T
+            qp, qm = q_at(times + h)[0], q_at(times - h)[0]
+            for side in toes:
+                i = names.index(f"{side}_toe_flexion")
+                v[i] = (qp[i] - qm[i]) / (2 * h)
+                a[i] = (qp[i] - 2 * q[i] + qm[i]) / h**2
         F = np.zeros((pred.contact.n_controls, M))
         u = s.get(pred.contact.name)
         if u is not None:
@@ -150,3 +172,43 @@ def guess_from(pred: WalkPrediction, other: Solution):  # noqa: ANN201 - a Guess
     return provider
 
 
+def settle_toes(pred: WalkPrediction, q: np.ndarray, sides: list[str]) -> np.ndarray:
+    """Bend each named foot's toe joint so that the toe tip is not below the metatarsals.
+
+    The rigid foot of the sagittal stage rolls over the metatarsal heads; with the toe joint
+    straight, the toe tip would then dig into the ground. Where the toe tip (frame
+    ``<side>_toe``) is lower than the lower metatarsal point, the toe angle (dorsiflexion,
+    rad) is the one at which both are at the same height, found by bisection within the
+    joint's range; elsewhere it is 0. The angle is continuous in time: at the switch the
+    two heights are equal with the joint straight.
+    """
+    if not sides:
+        return q
+    q = q.copy()
+    names = pred.skeleton.dof_names
+    frames = [p.frame for p in pred.contact.points]
+    b = pred.problem.bounds
+    M = q.shape[1]
+    for side in sides:
+        i = names.index(f"{side}_toe_flexion")
+        tip = frames.index(f"{side}_toe")
+        mets = [frames.index(f) for f in (f"{side}_met1", f"{side}_met5") if f in frames]
+
+        def gap(angle: np.ndarray, i: int = i, tip: int = tip,
+                mets: list[int] = mets) -> np.ndarray:
+            qq = q.copy()
+            qq[i] = angle
+            x = pred.contact.positions_at(qq)[2]  # (M, P)
+            return x[:, tip] - (x[:, mets].min(axis=1) if mets else 0.0)
+
+        q[i] = 0.0
+        low = gap(np.zeros(M)) < 0.0
+        if not low.any() or b.q_upper[i] <= 0.0:
+            continue
+        lo, hi = np.zeros(M), np.full(M, b.q_upper[i])
+        for _ in range(40):  # dorsiflexion raises the tip relative to the metatarsals
+            mid = 0.5 * (lo + hi)
+            below = gap(mid) < 0.0
+            lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+        q[i] = np.where(low, 0.5 * (lo + hi), 0.0)
+    return q

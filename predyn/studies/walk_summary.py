@@ -122,9 +122,14 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution,
     loaded_pts = mask[:, 2 * k] & mask[:, 2 * k + 1] & mask[:, 2 * k + 2]  # (P, n)
     slip = np.hypot(xd[0], xd[1]).T  # (P, n)
     revolute = revolute_dofs(sk)
-    ft = np.hypot(u[0::3], u[1::3])
+    # Friction: the pyramid |f_x|, |f_y| <= mu f_z is imposed at the collocation points, so
+    # that is where its ratio is reported; between them the quadratic interpolants of f_x and
+    # f_z can cross at a contact transition, so the fine grid's |f_t| / f_z is given apart.
+    uc = cycle.controls[contact.name]
     with np.errstate(invalid="ignore", divide="ignore"):
-        ratio = np.where(u[2::3] > 1.0, ft / u[2::3], 0.0)
+        ratio = np.where(uc[2::3] > 1.0, np.maximum(np.abs(uc[0::3]), np.abs(uc[1::3]))
+                         / uc[2::3], 0.0)
+        ratio_fine = np.where(u[2::3] > 1.0, np.hypot(u[0::3], u[1::3]) / u[2::3], 0.0)
     wc = contact.foot_wrench(cycle.q, cycle.controls[contact.name])
     summary: dict[str, object] = {
         "wall_time_s": wall_time,
@@ -142,6 +147,7 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution,
         "max_slip_speed_m_s": float(np.max(slip[loaded_pts])) if loaded_pts.any() else 0.0,
         "max_slip_m": _max_slip(x, loaded_pts),
         "max_friction_ratio": float(np.max(ratio)),
+        "max_friction_ratio_fine": float(np.max(ratio_fine)),
         "max_joint_speed_rad_s": float(np.max(np.abs(s["v"][revolute]))),
         "cop_inside_support": cop_inside(wc, 1e-6 * BW),
         "joint_range_deg": {names[i]: [float(np.degrees(cycle.q[i].min())),

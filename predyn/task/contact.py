@@ -328,10 +328,13 @@ class FootContact(ForceElement):
         if clear:
             traj.add_constraint("swing_clearance", ca.vertcat(*clear) / POSITION_SCALE,
                                 lower=self.clearance / POSITION_SCALE, upper=np.inf)
-        # Friction pyramid at loaded points: mu f_z -+ f_x >= 0, mu f_z -+ f_y >= 0.
+        # Friction pyramid at loaded points: mu f_z -+ f_x >= 0, mu f_z -+ f_y >= 0. Not at
+        # points whose force is the mean of its neighbours' (the pyramid is a convex cone, so
+        # it holds there already; the repeated rows would be dependent when active).
+        implied = traj.interpolated(self.name)
         rows = []
         for i in range(P):
-            js = np.flatnonzero(loaded[i]).tolist()
+            js = np.flatnonzero(loaded[i] & ~implied[3 * i + 2]).tolist()
             if not js:
                 continue
             fx, fy, fz = u[3 * i, js], u[3 * i + 1, js], u[3 * i + 2, js]

@@ -39,6 +39,17 @@ class SymbolicTrajectory(ABC):
     tau_limits: np.ndarray
     guess: dict[str, np.ndarray]
 
+    def interpolated(self, name: str) -> np.ndarray:
+        """(n, n_points) bool: entries of ``tau`` or of a force element's unknowns that are
+        the mean of two neighbouring entries (linear midpoints) rather than unknowns.
+
+        A constraint that is convex in those unknowns (a friction cone) holds there when it
+        holds at the neighbours, and imposing it again would add rows that are linearly
+        dependent on the neighbours' whenever those are active.
+        """
+        u = self.tau if name == "tau" else self.controls[name]
+        return np.zeros(u.shape, dtype=bool)
+
     @abstractmethod
     def integrate(self, row: ca.MX) -> ca.MX:
         """Quadrature of a 1 x n_points row of point values over [0, T]."""

@@ -27,6 +27,9 @@ import numpy as np
 from predyn.task.problem import Problem
 from predyn.transcription.base import NLP, GuessProvider, SymbolicTrajectory, Transcription
 
+#: Acceleration of the floor of the unactuated EOM scales (m/s^2), see ``_eom_scale``.
+STANDARD_GRAVITY = 9.81
+
 
 def interpolate(t: np.ndarray, point_times: np.ndarray, x: np.ndarray,
                 xdot: np.ndarray) -> np.ndarray:
@@ -74,7 +77,8 @@ class _Builder(SymbolicTrajectory):
     """The symbolic trajectory of one transcription, with its variable and constraint lists."""
 
     def __init__(self, problem: Problem, nodes: int, guess: dict[str, np.ndarray],
-                 mesh: tuple[np.ndarray, np.ndarray], scaling: bool = True):
+                 mesh: tuple[np.ndarray, np.ndarray], scaling: bool = True,
+                 midpoint_controls: str = "free"):
         self.problem = problem
         self.N = nodes
         self.n_points = 2 * nodes + 1
@@ -86,6 +90,10 @@ class _Builder(SymbolicTrajectory):
         self._vars: list[tuple[str, ca.MX, np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
         self._cons: list[tuple[str, ca.MX, np.ndarray, np.ndarray]] = []
         self.variables: dict[str, ca.MX] = {}
+        #: name -> (P, (n, M)): the matrix is P @ its unknowns (see ``_matrix``)
+        self.expanders: dict[str, tuple[np.ndarray, tuple[int, int]]] = {}
+        self._interpolated: dict[str, np.ndarray] = {}
+        linear = midpoint_controls == "linear"
 
         b = problem.bounds
         M = self.n_points
@@ -99,14 +107,17 @@ class _Builder(SymbolicTrajectory):
         self.q = self._matrix("q", guess["q"], b.q_lower, b.q_upper, self.q_scale)
         self.v = self._matrix("v", guess["v"], b.v_lower, b.v_upper, self.v_scale)
         self.a = self._matrix("a", guess["a"], b.a_lower, b.a_upper, self.a_scale)
-        self.tau = self._matrix("tau", guess["tau"], b.tau_lower, b.tau_upper, self.tau_scale)
+        fixed_tau = np.repeat((b.tau_lower == b.tau_upper)[:, None], M, axis=1)
+        self.tau = self._matrix("tau", guess["tau"], b.tau_lower, b.tau_upper, self.tau_scale,
+                                self._linear_midpoints(fixed_tau) if linear else None)
         self.controls = {}
         point_times = self.mesh_c + self.mesh_d * problem.horizon.guess
         for element in problem.forces:
             lo, hi = element.control_bounds_at(point_times)
             g = guess.get(element.name, np.zeros((element.n_controls, M)))
             sc = element.control_scale() if scaling else np.ones(element.n_controls)
-            self.controls[element.name] = self._matrix(element.name, g, lo, hi, sc)
+            self.controls[element.name] = self._matrix(
+                element.name, g, lo, hi, sc, self._linear_midpoints(lo == hi) if linear else None)
         hz = problem.horizon
         self.final_time_guess = hz.guess
         if hz.is_free:
@@ -117,19 +128,60 @@ class _Builder(SymbolicTrajectory):
             self.final_time = hz.guess
 
     # -- variables and constraints ------------------------------------------------------------
+    @staticmethod
+    def _linear_midpoints(fixed: np.ndarray) -> np.ndarray:
+        """(n, N) bool: midpoints that are the mean of their nodes, from (n, M) fixed flags.
+
+        A midpoint is the mean of its two nodes only where it is free and not both nodes are
+        fixed. A midpoint fixed by its bounds (an unloaded contact point) keeps its own
+        value, else it would pin a free neighbour node to it; one between two fixed nodes
+        is free on its own, else it would be pinned. Either pinning puts a free unknown on
+        its bounds under an equality, where its other active constraints (a friction cone
+        at f = 0) violate LICQ.
+        """
+        return ~fixed[:, 1::2] & ~(fixed[:, 0:-1:2] & fixed[:, 2::2])
+
     def _matrix(self, name: str, guess: np.ndarray, lower: np.ndarray, upper: np.ndarray,
-                scale: np.ndarray) -> ca.MX:
+                scale: np.ndarray, linear: np.ndarray | None = None) -> ca.MX:
+        """The (n, M) matrix of one kind of unknown at the collocation points.
+
+        ``linear`` (n, N): where True, the midpoint value is (u_k + u_{k+1}) / 2, an
+        expression of the node unknowns rather than an unknown of its own: the same set of
+        trajectories as a constraint u_m = (u_k + u_{k+1}) / 2, with fewer unknowns and rows.
+        """
         n, M = len(scale), self.n_points
-        sym = ca.MX.sym(name, n, M)
 
         def col(x: np.ndarray) -> np.ndarray:  # (n,) per row, or (n, M) per row and point
             x = np.asarray(x, float)
             return x.copy() if x.shape == (n, M) else np.repeat(x.reshape(n, 1), M, axis=1)
 
         sc = col(scale)
-        self._vars.append((name, sym, col(lower) / sc, col(upper) / sc,
-                           np.asarray(guess, float).reshape(n, M) / sc, sc))
-        return sym * ca.DM(sc)
+        lo, hi = col(lower) / sc, col(upper) / sc
+        g = np.asarray(guess, float).reshape(n, M) / sc
+        if linear is None or not np.any(linear):
+            sym = ca.MX.sym(name, n, M)
+            self._vars.append((name, sym, lo, hi, g, sc))
+            return sym * ca.DM(sc)
+        own = np.ones((n, M), dtype=bool)
+        own[:, 1::2] = ~linear
+        self._interpolated[name] = ~own
+        flat_own = np.flatnonzero(own.reshape(-1, order="F"))
+        index = np.full(n * M, -1)
+        index[flat_own] = np.arange(flat_own.size)
+        # P maps the scaled unknowns to the physical (n, M) values, column-major.
+        P = np.zeros((n * M, flat_own.size))
+        for f in range(n * M):
+            i, j = f % n, f // n
+            if index[f] >= 0:
+                P[f, index[f]] = sc[i, j]
+            else:  # u_m = (u_k + u_{k+1}) / 2 in physical units
+                for jj in (j - 1, j + 1):
+                    P[f, index[i + n * jj]] = 0.5 * sc[i, jj]
+        pick = lambda x: x.reshape(-1, order="F")[flat_own]  # noqa: E731
+        sym = ca.MX.sym(name, flat_own.size)
+        self._vars.append((name, sym, pick(lo), pick(hi), pick(g), pick(sc)))
+        self.expanders[name] = (P / pick(sc)[None, :], (n, M))
+        return ca.reshape(ca.mtimes(ca.DM(ca.sparsify(ca.DM(P))), sym), n, M)
 
     def add_variable(self, name, n, *, lower, upper, guess, scale=1.0):
         sym = ca.MX.sym(name, n, 1)
@@ -149,6 +201,11 @@ class _Builder(SymbolicTrajectory):
         self._cons.append((name, expr, lo, hi))
 
     # -- the trajectory interface ------------------------------------------------------------
+    def interpolated(self, name: str) -> np.ndarray:
+        if name in self._interpolated:
+            return self._interpolated[name].copy()
+        return super().interpolated(name)
+
     @property
     def h(self):
         """Interval lengths (1 x N), numbers for a fixed T, expressions of T otherwise."""
@@ -198,7 +255,19 @@ class HermiteSimpson(Transcription):
             unknowns of their own) or ``"linear"`` (tau_{k+1/2} = (tau_k + tau_{k+1}) / 2, the
             same for force unknowns, like OpenSim Moco's default). ``"linear"`` removes the
             node/midpoint oscillation of algebraic unknowns that Simpson's 1-4-1 weights
-            invite when many of them (contact forces) are weakly determined.
+            invite when many of them (contact forces) are weakly determined. Its midpoints
+            are expressions of the nodes, not unknowns (except where bounds fix them, see
+            ``_Builder._linear_midpoints``).
+        midpoint_smoothing: weight w >= 0 of a regularization added to the (scaled) objective
+            that penalizes free midpoint controls for leaving the mean of their nodes,
+
+                w (1/T) sum_k h_k sum_i ((u_i,k+1/2 - (u_i,k + u_i,k+1) / 2) / s_i)^2
+
+            over tau and the force elements' unknowns (s_i their scales, so the term is
+            dimensionless). With ``midpoint_controls="free"`` it suppresses the node/midpoint
+            zig-zag without the hard equality of ``"linear"``, which makes the midpoint
+            dynamics stiff (our walks needed 3-30x more IPOPT iterations with it). Solutions
+            report the measure without this term (``summary["midpoint_smoothing"]``).
         block_hessian: give IPOPT the Hessian of the Lagrangian assembled from per-point
             Hessians of lambda^T ID(q, v, a) (one SX function, mapped over the points) plus
             CasADi's Hessian of everything else. Same matrix, much cheaper for a large model:
@@ -207,7 +276,7 @@ class HermiteSimpson(Transcription):
     """
 
     def __init__(self, nodes: int = 40, scaling: bool = True, midpoint_controls: str = "free",
-                 block_hessian: bool = False):
+                 block_hessian: bool = False, midpoint_smoothing: float = 0.0):
         if nodes < 1:
             raise ValueError("nodes must be >= 1")
         if midpoint_controls not in ("free", "linear"):
@@ -217,6 +286,9 @@ class HermiteSimpson(Transcription):
         self.scaling = scaling
         self.midpoint_controls = midpoint_controls
         self.block_hessian = block_hessian
+        if midpoint_smoothing < 0:
+            raise ValueError(f"midpoint_smoothing must be >= 0, got {midpoint_smoothing}")
+        self.midpoint_smoothing = float(midpoint_smoothing)
 
     def mesh(self, problem: Problem) -> tuple[np.ndarray, np.ndarray]:
         """Point times t_j = c_j + d_j T of the 2N+1 collocation points.
@@ -251,7 +323,8 @@ class HermiteSimpson(Transcription):
     def transcribe(self, problem: Problem, guess: GuessProvider) -> NLP:
         mesh_c, mesh_d = self.mesh(problem)
         g0 = guess(mesh_c + mesh_d * problem.horizon.guess)
-        traj = _Builder(problem, self.nodes, g0, (mesh_c, mesh_d), self.scaling)
+        traj = _Builder(problem, self.nodes, g0, (mesh_c, mesh_d), self.scaling,
+                        self.midpoint_controls)
         N, M = self.nodes, traj.n_points
         nodes_k, mids, nodes_k1 = list(range(0, M - 1, 2)), list(range(1, M, 2)), \
             list(range(2, M, 2))
@@ -284,32 +357,15 @@ class HermiteSimpson(Transcription):
             traj.add_constraint(f"midpoint_{label}",
                                 (xm - (xk + x1) / 2 - h / 8 * (fk - f1)) / scm, lower=0, upper=0)
 
-        if self.midpoint_controls == "linear":
-            times = mesh_c + mesh_d * problem.horizon.guess
-            b = problem.bounds
-            pairs = [("tau", traj.tau, traj.tau_scale,
-                      np.repeat((b.tau_lower == b.tau_upper)[:, None], M, axis=1))] \
-                if traj.n_tau else []
-            for e in problem.forces:
-                lo, hi = e.control_bounds_at(times)
-                pairs.append((e.name, traj.controls[e.name], e.control_scale() if self.scaling
-                              else np.ones(e.n_controls), lo == hi))
-            for label, u, sc, fixed in pairs:
-                # Rows whose three unknowns are all fixed by their bounds are 0 = 0: left out
-                # (they would make the constraint Jacobian rank deficient).
-                keep = ~(fixed[:, nodes_k] & fixed[:, mids] & fixed[:, nodes_k1])
-                rows = (u[:, mids] - (u[:, nodes_k] + u[:, nodes_k1]) / 2) / ca.DM(
-                    np.repeat(np.asarray(sc, float)[:, None], N, axis=1))
-                idx = np.flatnonzero(keep.reshape(-1, order="F"))
-                if idx.size:
-                    traj.add_constraint(f"midpoint_{label}", ca.vec(rows)[idx.tolist()],
-                                        lower=0, upper=0)
         for element in problem.forces:
             element.impose(traj, traj.controls[element.name])
         for constraint in problem.constraints:
             constraint.impose(traj)
         nominal = problem.measure.nominal(traj) if self.scaling else 1.0
         f = problem.measure.expression(traj) / nominal
+        smoothing = self._smoothing(problem, traj) if self.midpoint_smoothing > 0 else None
+        if smoothing is not None:
+            f = f + self.midpoint_smoothing * smoothing
 
         # Assemble.
         names, syms, lbx, ubx, x0, scales = zip(*traj._vars, strict=True)
@@ -333,12 +389,18 @@ class HermiteSimpson(Transcription):
             offsets[name] = (o, sym.shape)
             o += sym.numel()
         is_free = problem.horizon.is_free
+        expanders = traj.expanders
 
         def unpack(w: np.ndarray) -> dict[str, np.ndarray]:
             phys = np.asarray(w, float).reshape(-1) * xscale
             out = {}
             for name, (start, shape) in offsets.items():
-                out[name] = phys[start:start + shape[0] * shape[1]].reshape(shape, order="F")
+                part = phys[start:start + shape[0] * shape[1]]
+                if name in expanders:
+                    P, full = expanders[name]
+                    out[name] = (P @ part).reshape(full, order="F")
+                else:
+                    out[name] = part.reshape(shape, order="F")
             T = float(out["final_time"][0, 0]) if is_free else problem.horizon.guess
             out["final_time"] = T
             out["t"] = mesh_c + mesh_d * T
@@ -355,7 +417,24 @@ class HermiteSimpson(Transcription):
                    constraint_groups=groups, unpack=unpack, expandable=expandable,
                    info={"nodes": N, "points": M, "n_variables": int(x.shape[0]),
                          "n_constraints": int(g.shape[0]), "objective_nominal": nominal,
-                         "eom_scale_flat": np.tile(eom_scale, M), "hess_lag": hess_lag})
+                         "eom_scale_flat": np.tile(eom_scale, M), "hess_lag": hess_lag,
+                         "regularization": None if smoothing is None else ca.Function(
+                             "midpoint_smoothing", [x], [self.midpoint_smoothing * smoothing])})
+
+    @staticmethod
+    def _smoothing(problem: Problem, traj: _Builder) -> ca.MX:
+        """The midpoint smoothing term without its weight (see ``midpoint_smoothing``)."""
+        terms = [(traj.tau, traj.tau_scale)] if traj.n_tau else []
+        for e in problem.forces:
+            terms.append((traj.controls[e.name], e.control_scale() if traj.scaling
+                          else np.ones(e.n_controls)))
+        T = traj.final_time
+        total = 0
+        for u, sc in terms:
+            dev = (u[:, 1::2] - (u[:, 0:-1:2] + u[:, 2::2]) / 2) / ca.DM(
+                np.repeat(np.asarray(sc, float)[:, None], traj.N, axis=1))
+            total = total + ca.mtimes(ca.sum1(dev**2), traj.h.T)
+        return total / T
 
     @staticmethod
     def _hessian_function(problem: Problem, traj: _Builder, x: ca.MX, f: ca.MX, g_rest: ca.MX,
@@ -400,7 +479,14 @@ class HermiteSimpson(Transcription):
 
     @staticmethod
     def _eom_scale(problem: Problem, traj: _Builder) -> np.ndarray:
-        """Torque scale for actuated rows; for unactuated rows the guess's ID magnitude."""
+        """Torque scale for actuated rows; for unactuated rows the guess's ID magnitude.
+
+        An unactuated row that the guess leaves near zero (the lateral force of a planar
+        guess for a 3-D body) is scaled by at least M_ii g, its diagonal mass-matrix entry
+        times the gravity acceleration (N for a translation: the body weight; N m for a
+        rotation): otherwise that row would be measured in newtons while the others are in
+        body weights, and IPOPT would see a thousand times the weight on it.
+        """
         scale = np.ones(traj.nv)
         if traj.n_tau:
             scale[problem.actuated] = traj.tau_scale
@@ -409,5 +495,12 @@ class HermiteSimpson(Transcription):
             g = traj.guess
             tau_id = np.asarray(problem.dynamics.map(traj.n_points)(g["q"], g["v"], g["a"]))
             mag = np.max(np.abs(tau_id[unact]), axis=1)
-            scale[unact] = np.where(mag > 1e-6, mag, 1.0)
+            n = unact.size
+            q0 = np.repeat(np.asarray(g["q"], float)[:, :1], n, axis=1)
+            zero = np.zeros((traj.nv, n))
+            unit = np.eye(traj.nv)[:, unact]
+            dyn = problem.dynamics.map(n)
+            M_cols = np.asarray(dyn(q0, zero, unit)) - np.asarray(dyn(q0, zero, zero))
+            floor = np.abs(M_cols[unact, np.arange(n)]) * STANDARD_GRAVITY
+            scale[unact] = np.maximum(np.where(mag > 1e-6, mag, 1.0), floor)
         return scale
