@@ -19,6 +19,7 @@ Gait figures: ``predyn.studies.walk_summary``.
 
 from __future__ import annotations
 
+import re
 import sys
 import time
 from dataclasses import dataclass
@@ -32,13 +33,13 @@ from predyn.config.loader import config_path
 from predyn.config.walk import WalkConfig
 from predyn.dynamics.mirror import mirror_map
 from predyn.errors import ConfigError, InputError
-from predyn.skeleton import Skeleton, twin_name
+from predyn.skeleton import Skeleton, human55, twin_name
 from predyn.solution import Solution
 from predyn.solution.cycle import full_cycle
 from predyn.solve import IpoptSolver
 from predyn.studies.trajectory import check_ipopt_options
 from predyn.studies.walk_guess import SIDES, guess_from, kinematic_guess
-from predyn.studies.walk_summary import grf_csv, summarize
+from predyn.studies.walk_summary import grf_csv, revolute_dofs, summarize
 from predyn.study import Study
 from predyn.task import BoundaryCondition, Bounds, Horizon, Problem, TorqueSquare, WeightedSum
 from predyn.task.contact import (
@@ -54,9 +55,9 @@ from predyn.transcription import HermiteSimpson
 from predyn.transcription.hermite_simpson import interpolate_quadratic
 
 #: IPOPT options of every walk unless the config's ``solver.ipopt`` says otherwise. MUMPS
-#: with METIS nested dissection: on the 55-DOF KKT system its factorization has ~10x fewer
-#: delayed pivots than with the default (AMF) ordering and takes ~0.8 s instead of ~1.2 s per
-#: iteration (docs/walking.md).
+#: with METIS nested dissection: on the 55-DOF KKT system (measured with linear midpoints) its
+#: factorization had ~10x fewer delayed pivots than with the default (AMF) ordering and took
+#: ~0.8 s instead of ~1.2 s per iteration (docs/walking.md).
 WALK_IPOPT_OPTIONS: dict[str, object] = {"mumps_pivot_order": 5}
 
 
@@ -88,8 +89,6 @@ def load_skeleton(cfg: WalkConfig, out: Path | None) -> Skeleton:
     if isinstance(cfg.model, str):
         path = (config_path(cfg).parent / cfg.model).resolve()
     else:
-        from predyn.skeleton import human55
-
         build = human55.build_human55 if cfg.model.kind == "human55" else human55.build_sagittal
         text = build(cfg.subject.stature, cfg.subject.mass)
         folder = Path(out) if out is not None else Path.cwd()
@@ -200,8 +199,6 @@ def narrow_joint_ranges(skeleton: Skeleton, bounds: Bounds,
 
     Each range must lie inside the model's own range; it applies to the DOF and its twin.
     """
-    from predyn.studies.walk_summary import revolute_dofs
-
     names = skeleton.dof_names
     rotational = set(revolute_dofs(skeleton))
     for name, (lo, hi) in ranges.items():
@@ -245,10 +242,6 @@ def sagittal_stage_config(cfg: WalkConfig, pred: WalkPrediction) -> WalkConfig:
     data["contact"]["forefoot_points"] = keep
     data["loads"] = [ld for ld in data["loads"] if ld["segment"] in ("pelvis", "torso")]
     # Joint ranges of DOF the sagittal model has (its URDF names them).
-    import re
-
-    from predyn.skeleton import human55
-
     sagittal = set(re.findall(r'<joint name="([^"]+)" type="(?:revolute|prismatic)"',
                               human55.build_sagittal(cfg.subject.stature, cfg.subject.mass)))
     data["joint_ranges"] = {k: v for k, v in data["joint_ranges"].items() if k in sagittal}
