@@ -127,8 +127,8 @@ def guess_from(pred: WalkPrediction, other: Solution):  # noqa: ANN201 - a Guess
     DOF the other model lacks are 0, except the toe joints of a model whose foot is rigid
     (the sagittal stage): they are bent so that the toe tip does not go below the
     metatarsals (:func:`settle_toes`), with speeds and accelerations from central differences
-    in time. Forces of points the other
-    model lacks are 0; tau by inverse dynamics of this model (:func:`complete_guess`).
+    in time. Forces of points the other model lacks are 0; tau by inverse dynamics of this
+    model (:func:`complete_guess`).
     """
     names = pred.skeleton.dof_names
     rows = [(i, other.dof_names.index(n)) for i, n in enumerate(names) if n in other.dof_names]
