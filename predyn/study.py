@@ -54,12 +54,23 @@ class Study:
     log: TextIO | None = field(default_factory=lambda: sys.stdout)
 
     def solve(self, guess: GuessProvider | None = None,
-              keep_failed: str | Path | None = None, raise_on_failure: bool = False) -> Solution:
+              keep_failed: str | Path | None = None, raise_on_failure: bool = False,
+              warm_start: bool = False) -> Solution:
         """Solve and return the solution (``converged`` tells whether IPOPT succeeded).
 
         ``keep_failed``: a folder where a failed solve's last iterate is written.
         ``raise_on_failure``: raise :class:`SolverFailure` (after keeping the iterate).
+        ``warm_start``: the guess is a solution of a nearby problem (``Solution.
+        resampled_guess``): IPOPT starts with a small barrier parameter and keeps the
+        unknowns near their bounds where the guess has them (:data:`WARM_START_OPTIONS`,
+        under the solver's own options). From the default mu = 0.1 IPOPT first pushes a
+        converged start far from its active bounds and loses most of the benefit.
         """
+        if warm_start:
+            warm = dataclasses.replace(
+                self.solver, options={**WARM_START_OPTIONS, **self.solver.options})
+            return dataclasses.replace(self, solver=warm).solve(guess, keep_failed,
+                                                                 raise_on_failure)
         base = guess or interpolated_guess(self.problem)
         starts = [base] + [perturbed_guess(self.problem, base, k)
                            for k in range(1, self.multistart + 1)]
@@ -149,6 +160,10 @@ class Study:
             converged=result.success, status=result.status, objective=objective,
             iterations=result.iterations, solve_time_s=result.solve_time_s, summary=summary)
 
+
+#: IPOPT options of a warm start (see ``Study.solve``).
+WARM_START_OPTIONS: dict[str, object] = {"mu_init": 1e-4, "bound_push": 1e-6,
+                                         "bound_frac": 1e-6}
 
 #: IPOPT stops that a restart from the last iterate can get past: the line search failed.
 RESTARTABLE = {"Restoration_Failed", "Search_Direction_Becomes_Too_Small",

@@ -8,7 +8,8 @@ Usage::
 * repeat: the same solve again in this process (no compiled-code cache is used by the walk, so
   "warm cache" = a second identical run);
 * warm start: the speed changed by +0.05 m/s (step length kept), started from the previous
-  solution stretched to the new step time (``Solution.resampled_guess``);
+  solution stretched to the new step time (``Solution.resampled_guess``, ``Study.solve(...,
+  warm_start=True)``);
 * mesh sweep: the sagittal walk with 10/20/40 intervals (variables, iterations, solve time);
 * ``--full55``: the 55-DOF walk exactly as the README runs it (``predyn predict
   configs/walk.yaml`` in a fresh process: sagittal stage, then the 55-DOF solve), then a
@@ -66,7 +67,7 @@ def _solve(path: Path, out: Path, guess_from=None, speed: float | None = None): 
     guess = walk.kinematic_guess(pred)
     if guess_from is not None:
         guess = guess_from.resampled_guess(pred.step_time)
-    sol = pred.study.solve(guess)
+    sol = pred.study.solve(guess, warm_start=guess_from is not None)
     sol, _ = walk.postprocess(pred, sol, None, t0)
     return sol, time.perf_counter() - t0
 

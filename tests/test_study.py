@@ -102,3 +102,17 @@ def test_restart_from_the_last_iterate_after_a_failed_line_search(pendulum, true
     assert sol.converged and sol.summary["restarts"] == 1
     assert sol.objective == pytest.approx(direct.objective, rel=1e-6)
     assert sol.iterations > 3  # the failed attempt's 3 iterations are counted too
+
+
+def test_warm_start_from_a_nearby_solution_takes_fewer_iterations(pendulum, true_motion):
+    first = Study(_problem(pendulum, true_motion, 0.43), HermiteSimpson(30), IpoptSolver(),
+                  log=None).solve()
+    nearby = _problem(pendulum, true_motion, 0.45)
+    study = Study(nearby, HermiteSimpson(30), IpoptSolver(), log=None)
+    cold = study.solve()
+    warm = study.solve(first.resampled_guess(0.45), warm_start=True)
+    plain = study.solve(first.resampled_guess(0.45))
+    assert cold.converged and warm.converged and plain.converged
+    assert warm.objective == pytest.approx(cold.objective, rel=1e-6)
+    assert warm.iterations < plain.iterations
+    assert warm.iterations < cold.iterations
