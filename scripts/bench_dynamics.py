@@ -88,10 +88,10 @@ def bench_model(label: str, model: pin.Model, n: int, repeats: int) -> dict:
     no_tau = ca.DM(model.nv, n)  # the Jacobian's nominal-output input (empty sparsity)
 
     t0 = time.perf_counter()
-    f_tau_only = inverse_dynamics(model, jacobian="ad")
+    f_tau_only = inverse_dynamics(model, jacobian="ad", backend="predyn")
     graph_tau_s = time.perf_counter() - t0
     t0 = time.perf_counter()
-    f = inverse_dynamics(model)
+    f = inverse_dynamics(model, backend="predyn")
     graph_s = time.perf_counter() - t0
     J = f.jacobian()
     J_ad = f_tau_only.jacobian()

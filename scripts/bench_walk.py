@@ -60,7 +60,7 @@ def _config(base: Path, tmp: Path, **changes: object) -> Path:
     return path
 
 
-def _solve(path: Path, out: Path, guess_from=None, speed: float | None = None):  # noqa: ANN001
+def _solve(path: Path, out: Path, guess_from=None):  # noqa: ANN001
     t0 = time.perf_counter()
     cfg = load_config(path)
     pred = walk.build(cfg, out, log=None)

@@ -17,7 +17,7 @@ def model() -> pin.Model:
 
 @pytest.fixture(scope="module")
 def tau_fn(model) -> ca.Function:
-    return inverse_dynamics(model)
+    return inverse_dynamics(model, backend="predyn")
 
 
 @pytest.fixture(scope="module")

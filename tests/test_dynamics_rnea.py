@@ -42,7 +42,7 @@ def _model(name: str) -> pin.Model:
 
 @cache
 def _functions(name: str) -> tuple[ca.Function, ca.Function]:
-    f = inverse_dynamics(_model(name), with_fext=True)
+    f = inverse_dynamics(_model(name), with_fext=True, backend="predyn")
     return f, f.jacobian()
 
 
@@ -131,7 +131,7 @@ def _check_varying_columns_by_differences(model, J, columns, rng):
 def test_casadi_ad_jacobian_equals_analytic(name):
     """jacobian="ad" (CasADi's AD of the RNEA graph) and the analytical Jacobian agree."""
     model = _model(name)
-    f_ad = inverse_dynamics(model, with_fext=True, jacobian="ad")
+    f_ad = inverse_dynamics(model, with_fext=True, jacobian="ad", backend="predyn")
     J_ad = f_ad.jacobian()
     _, J = _functions(name)
     rng = np.random.default_rng(3)
@@ -144,7 +144,7 @@ def test_casadi_ad_jacobian_equals_analytic(name):
 def test_jacobian_through_an_mx_call():
     """An MX graph calling tau differentiates through the analytical Jacobian, exactly."""
     model = _model("sample_humanoid")
-    f = inverse_dynamics(model)
+    f = inverse_dynamics(model, backend="predyn")
     Q, V, A = ca.MX.sym("q", model.nq), ca.MX.sym("v", model.nv), ca.MX.sym("a", model.nv)
     tau = f(Q, V, A)
     g = ca.Function("g", [Q, V, A], [ca.jacobian(tau, V), ca.jacobian(tau, A),
@@ -179,7 +179,7 @@ def test_derivatives_function_is_pinocchios(name):
 
 def test_signature_and_no_fext():
     model = _model("talos_free_flyer")
-    f = inverse_dynamics(model)
+    f = inverse_dynamics(model, backend="predyn")
     assert f.name() == "inverse_dynamics"
     assert f.name_in() == ["q", "v", "a"] and f.name_out() == ["tau"]
     assert f.size_in(0) == (model.nq, 1) and f.size_out(0) == (model.nv, 1)
@@ -196,7 +196,7 @@ def test_signature_and_no_fext():
 def test_armature_is_added_like_pinocchio():
     model = pin.Model(_model("joint_zoo"))
     model.armature = np.linspace(0.1, 1.0, model.nv)
-    f = inverse_dynamics(model)
+    f = inverse_dynamics(model, backend="predyn")
     J = f.jacobian()
     data = model.createData()
     rng = np.random.default_rng(7)
@@ -211,9 +211,9 @@ def test_graph_is_small():
     """The structure folds: talos' tau stays near 150 operations per DOF, and the analytical
     Jacobian is several times smaller than CasADi's AD of the same graph."""
     model = _model("talos_free_flyer")
-    f = inverse_dynamics(model)
+    f = inverse_dynamics(model, backend="predyn")
     assert f.n_instructions() < 160 * model.nv
-    ad = inverse_dynamics(model, jacobian="ad").jacobian()
+    ad = inverse_dynamics(model, jacobian="ad", backend="predyn").jacobian()
     assert f.jacobian().n_instructions() < 0.7 * ad.n_instructions()
 
 
@@ -223,7 +223,7 @@ def test_unsupported_joint_is_refused_by_name():
                          "scapula_glide")
     model.appendBodyToJoint(jid, pin.Inertia.Random(), pin.SE3.Identity())
     with pytest.raises(UnsupportedJointError, match="'scapula_glide'.*JointModelEllipsoid"):
-        inverse_dynamics(model)
+        inverse_dynamics(model, backend="predyn")
     assert issubclass(UnsupportedJointError, ModelError)
 
 
@@ -234,7 +234,7 @@ def test_backend_switch():
     with pytest.raises(ValueError, match="backend"):
         resolve_backend("eigen")
     with pytest.raises(ValueError, match="jacobian"):
-        inverse_dynamics(_model("sample_humanoid"), jacobian="fd")
+        inverse_dynamics(_model("sample_humanoid"), jacobian="fd", backend="predyn")
     if pinocchio_casadi_available():
         f = inverse_dynamics(_model("sample_humanoid"), backend="pinocchio")
         assert f.name_in() == ["q", "v", "a"]

@@ -125,7 +125,7 @@ def assert_not_blank(img: np.ndarray) -> None:
     assert img.std() > 0.05, "the screenshot is (nearly) uniform"
 
 
-def count(img: np.ndarray, mask: np.ndarray) -> int:
+def count(mask: np.ndarray) -> int:
     return int(np.count_nonzero(mask))
 
 
@@ -191,7 +191,7 @@ def test_standalone_page_plays_pauses_and_scrubs(page, pendulum, pendulum_page):
     wait_for_scene(page)
     first = pixels(page)
     assert_not_blank(first)
-    assert count(first, orange(first)) > 150, "the orange bar is not in the picture"
+    assert count(orange(first)) > 150, "the orange bar is not in the picture"
     assert_pose(page, pendulum, 0.0)  # before play: the first frame
 
     open_controls(page)
@@ -240,7 +240,7 @@ def test_live_page_fills_in_over_the_websocket(page, pendulum):
         wait_for_scene(page)
         img = pixels(page)
         assert_not_blank(img)
-        assert count(img, orange(img)) > 150
+        assert count(orange(img)) > 150
         open_controls(page)
         gui_button(page, "pause")  # it plays on load
         gui_number(page, "time", 0.2)
@@ -281,5 +281,5 @@ def test_human_with_forces_and_centre_of_mass(page, human, tmp_path):
     page.wait_for_timeout(200)
     img = pixels(page)
     assert_not_blank(img)
-    assert count(img, skin(img)) > 300, "no skin-coloured head or hands in the picture"
-    assert count(img, red(img)) > 20, "no red (left) force arrow in the picture"
+    assert count(skin(img)) > 300, "no skin-coloured head or hands in the picture"
+    assert count(red(img)) > 20, "no red (left) force arrow in the picture"

@@ -15,7 +15,7 @@ from predyn.viz.clip import Clip
 from predyn.viz.frames import frame_times, sample_frames
 from predyn.viz.ground import ground_grid
 from predyn.viz.playback import ROOT, Playback
-from predyn.viz.recorder import RecordingWindow, SceneLog
+from predyn.viz.recorder import RecordingWindow
 from predyn.viz.scene import SkeletonScene, stick_figure
 from predyn.viz.shapes import Y_TO_Z, PlacedMesh, capsule_mesh, geometry_object, material
 
@@ -193,7 +193,6 @@ def test_clip_tracks_have_one_key_per_frame():
 def test_scene_log_keeps_the_last_state_and_puts_animations_last():
     import meshcat  # after predyn.viz, which silences meshcat's import-time warning
 
-    log = SceneLog()
     window = RecordingWindow()
     vis = meshcat.Visualizer(window=window)
     clip = Clip(fps=10, count=2)
@@ -207,7 +206,6 @@ def test_scene_log_keeps_the_last_state_and_puts_animations_last():
     kinds = [c["type"] for c in commands]
     assert kinds == ["set_object", "set_animation"]
     assert commands[0]["object"]["geometries"][0]["type"] == "SphereGeometry"
-    assert log.commands() == []
     page = vis.static_html()
     assert "new MeshCat.Viewer" in page and "predynSceneLoaded" in page
 

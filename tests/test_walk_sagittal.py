@@ -164,6 +164,8 @@ def test_cycle_second_half_is_mirrored_step(result) -> None:
     ({"model": "no_such_model.urdf"}, "model"),
     ({"contact": {"heel_points": ["calcaneus"]}}, "contact.heel_points"),
     ({"loads": [{"segment": "backpack_frame", "mass": 20.0}]}, "loads.0.segment"),
+    ({"loads": [{"segment": "left_heel_joint", "mass": 1.0}]}, "loads.0.segment"),  # no link
+    ({"loads": [{"segment": "left_heel", "mass": 1.0}]}, "model"),  # one-sided: not symmetric
 ])
 def test_bad_input_exits_2(tmp_path: Path, override: dict, key: str) -> None:
     path = _config(tmp_path, **override)

@@ -48,10 +48,11 @@ def write_motion_html(out: Path) -> str:
     """DIR/motion.html: the full gait cycle when there is one (DIR/cycle), else the motion."""
     import time
 
-    from predyn.solution import SOLUTION_FILE, Solution
+    from predyn.cli.view import playback_folder
+    from predyn.solution import Solution
     from predyn.viz import export_html
 
-    source = out / "cycle" if (out / "cycle" / SOLUTION_FILE).is_file() else out
+    source = playback_folder(out)
     t0 = time.perf_counter()
     path = export_html(Solution.load(source), out / "motion.html")
     return (f"wrote {path} ({path.stat().st_size / 1e6:.2f} MB in "

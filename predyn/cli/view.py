@@ -42,8 +42,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def playback_folder(folder: Path, step: bool = False) -> Path:
     """The folder whose solution plays: ``folder/cycle`` when it holds one (unless ``step``)."""
+    from predyn.solution import SOLUTION_FILE
+
     cycle = folder / CYCLE_DIR
-    if not step and (cycle / "solution.npz").is_file():
+    if not step and (cycle / SOLUTION_FILE).is_file():
         return cycle
     return folder
 

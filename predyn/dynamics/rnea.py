@@ -25,7 +25,7 @@ from typing import Literal
 import casadi as ca
 import pinocchio as pin
 
-from predyn.dynamics.backend import resolve_backend
+from predyn.dynamics.backend import Backend, pinocchio_rnea, resolve_backend
 from predyn.dynamics.rnea_derivatives import rnea_derivatives
 from predyn.dynamics.spatial import Force, Inertia, Motion, const
 from predyn.dynamics.tree import Link, kinematic_tree
@@ -78,7 +78,7 @@ def rnea_expression(model: pin.Model, q: ca.SX, v: ca.SX, a: ca.SX,
     return ca.vertcat(*tau) + const(model.armature) * a
 
 
-def inverse_dynamics(model: pin.Model, *, with_fext: bool = False, backend: str = "auto",
+def inverse_dynamics(model: pin.Model, *, with_fext: bool = False, backend: Backend = "auto",
                      jacobian: Literal["analytic", "ad"] = "analytic") -> ca.Function:
     """``casadi.Function`` tau = ID(q, v, a[, fext]) of a Pinocchio model.
 
@@ -111,8 +111,6 @@ def inverse_dynamics(model: pin.Model, *, with_fext: bool = False, backend: str 
         inputs.append(fext)
         names.append("fext")
     if chosen == "pinocchio":
-        from predyn.dynamics.backend import pinocchio_rnea
-
         tau = pinocchio_rnea(model, q, v, a, fext)
         return ca.Function(FUNCTION_NAME, inputs, [tau], names, ["tau"])
     links = kinematic_tree(model, q)

@@ -37,7 +37,6 @@ from predyn.dynamics.spatial import (
     Transform,
     WorldInertia,
     const,
-    dot,
     zeros3,
 )
 from predyn.dynamics.tree import Link, kinematic_tree
@@ -92,9 +91,8 @@ class _Columns:
 
 @dataclass(frozen=True)
 class RneaDerivatives:
-    """SX results: tau (nv), tangent dtau/dq, dtau/dv, dtau/da = M (nv x nv), dtau/dfext."""
+    """SX results: tangent dtau/dq, dtau/dv, dtau/da = M (nv x nv), dtau/dfext."""
 
-    tau: ca.SX
     dtau_dq: ca.SX
     dtau_dv: ca.SX
     dtau_da: ca.SX
@@ -175,7 +173,6 @@ def rnea_derivatives(model: pin.Model, q: ca.SX, v: ca.SX, a: ca.SX,
     sub_Fq: list[ca.SX] = [ca.SX(6, 0)] * len(nodes)
     sub_Fv: list[ca.SX] = [ca.SX(6, 0)] * len(nodes)
     sub_YtJ: list[ca.SX] = [ca.SX(3, 0)] * len(nodes)
-    tau: list[ca.SX] = [ca.SX(0)] * nv
     triplets: dict[str, list[tuple[int, list[int], ca.SX]]] = {"q": [], "v": [], "a": []}
     zf = Force.zero().vector()
 
@@ -190,9 +187,8 @@ def rnea_derivatives(model: pin.Model, q: ca.SX, v: ca.SX, a: ca.SX,
         Fv_desc = ca.horzcat(*[sub_Fv[c] for c in children[n]]) if desc else ca.SX(6, 0)
         YtJ_desc = ca.horzcat(*[sub_YtJ[c] for c in children[n]]) if desc else ca.SX(3, 0)
         Fa_own, Fq_own, Fv_own, YtJ_own = [], [], [], []
-        for c, i in enumerate(own):
+        for c in range(len(own)):
             Jc = col.J[c]
-            tau[i] = dot(Jc, f) if f is not None else ca.SX(0)
             Fa_own.append(Y.apply(Jc).vector() if Y is not None else zf)
             fq = _sum_forces(Y.apply(col.dAdq[c]) if Y is not None else None,
                              dY.apply(col.dVdq[c]) if dY is not None else None)
@@ -235,7 +231,7 @@ def rnea_derivatives(model: pin.Model, q: ca.SX, v: ca.SX, a: ca.SX,
     armature = const(np.asarray(model.armature, dtype=float))
     dtau_da = _assemble(triplets["a"], nv, nv, symmetric=True) + ca.diag(armature)
     dfext = _fext_jacobian(model, nodes, oM, cols) if fext is not None else None
-    return RneaDerivatives(ca.vertcat(*tau) + armature * a, _assemble(triplets["q"], nv, nv),
+    return RneaDerivatives(_assemble(triplets["q"], nv, nv),
                            _assemble(triplets["v"], nv, nv), ca.sparsify(dtau_da), dfext,
                            [node.step for node in nodes])
 

@@ -33,7 +33,6 @@ REASONS = {
     "Invalid_Number_Detected": "NaN or Inf in a function or derivative",
     "User_Requested_Stop": "stopped by request",
     "Not_Enough_Degrees_Of_Freedom": "more equality constraints than unknowns",
-    "Invalid_Option": "an IPOPT option is unknown or has a value IPOPT refuses",
 }
 
 

@@ -27,12 +27,13 @@ from pathlib import Path
 from typing import TextIO
 
 import numpy as np
+import pinocchio as pin
 
 from predyn.atomic import atomic_write_text
 from predyn.config.loader import config_path
 from predyn.config.walk import WalkConfig
 from predyn.dynamics.mirror import mirror_map
-from predyn.errors import ConfigError, InputError
+from predyn.errors import ConfigError, InputError, ModelError
 from predyn.skeleton import Skeleton, human55, twin_name
 from predyn.solution import Solution
 from predyn.solution.cycle import full_cycle
@@ -119,8 +120,8 @@ def build(cfg: WalkConfig, out: Path | None = None,
     loads = []
     for i, ld in enumerate(cfg.loads):
         loads.append(PointLoad(ld.segment, ld.mass, tuple(ld.offset)))
-        if not model.existFrame(ld.segment):
-            raise ConfigError(f"model has no segment {ld.segment!r}", file=file,
+        if not model.existFrame(ld.segment, pin.FrameType.BODY):
+            raise ConfigError(f"model has no segment (link) {ld.segment!r}", file=file,
                               key=f"loads.{i}.segment")
     add_loads(skeleton, loads)
 
@@ -147,8 +148,8 @@ def build(cfg: WalkConfig, out: Path | None = None,
     speed, step_length, step_time = cfg.gait()
     try:
         mirror = mirror_map(skeleton)
-    except ValueError as exc:
-        raise ConfigError(f"model is not left-right symmetric: {exc}", file=file,
+    except ModelError as exc:
+        raise ConfigError(f"model is not left-right symmetric: {exc.detail}", file=file,
                           key="model") from None
     tx = names.index("pelvis_tx")
     symmetry = MirrorSymmetry(mirror, tx, step_length)
@@ -241,10 +242,10 @@ def sagittal_stage_config(cfg: WalkConfig, pred: WalkPrediction) -> WalkConfig:
     data["model"] = GeneratedModel(kind="sagittal")
     data["contact"]["forefoot_points"] = keep
     data["loads"] = [ld for ld in data["loads"] if ld["segment"] in ("pelvis", "torso")]
-    # Joint ranges of DOF the sagittal model has (its URDF names them).
-    sagittal = set(re.findall(r'<joint name="([^"]+)" type="(?:revolute|prismatic)"',
-                              human55.build_sagittal(cfg.subject.stature, cfg.subject.mass)))
-    data["joint_ranges"] = {k: v for k, v in data["joint_ranges"].items() if k in sagittal}
+    if data["joint_ranges"]:  # keep the ranges of DOF the sagittal model has (its URDF names them)
+        sagittal = set(re.findall(r'<joint name="([^"]+)" type="(?:revolute|prismatic)"',
+                                  human55.build_sagittal(cfg.subject.stature, cfg.subject.mass)))
+        data["joint_ranges"] = {k: v for k, v in data["joint_ranges"].items() if k in sagittal}
     data["solver"]["initial_guess"] = "pattern"
     data["name"] = f"{cfg.name or 'walk'} (sagittal stage)"
     stage = WalkConfig.model_validate(data)
@@ -291,8 +292,8 @@ def postprocess(pred: WalkPrediction, step: Solution, out: Path | None,
     add_foot_extras(pred, step)
     cycle = full_cycle(step, pred.mirror, pred.forward_dof, pred.step_length,
                        control_mirror(pred))
-    add_foot_extras(pred, cycle)
-    step.summary.update(summarize(pred, step, cycle, time.perf_counter() - wall_start))
+    wrench = add_foot_extras(pred, cycle)
+    step.summary.update(summarize(pred, step, cycle, time.perf_counter() - wall_start, wrench))
     cycle.summary.update({k: step.summary[k] for k in (
         "speed_m_s", "step_length_m", "step_time_s", "cadence_steps_min", "dof", "nodes")})
     if out is not None:

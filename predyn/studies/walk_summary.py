@@ -58,7 +58,7 @@ def cop_inside(wrench: dict[str, dict[str, np.ndarray]], loaded_tol: float) -> b
     return True
 
 
-def _peaks(t: np.ndarray, y: np.ndarray, prominence: float) -> list[float]:
+def _peaks(y: np.ndarray, prominence: float) -> list[float]:
     from scipy.signal import find_peaks
 
     idx, _ = find_peaks(np.concatenate([[0.0], y, [0.0]]), prominence=prominence)
@@ -97,9 +97,12 @@ def _max_slip(x: np.ndarray, loaded: np.ndarray) -> float:
     return worst
 
 
-def summarize(pred: WalkPrediction, step: Solution, cycle: Solution,
-              wall_time: float) -> dict[str, object]:
-    """Gait figures of the step and its cycle (see docs/walking.md for the definitions)."""
+def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: float,
+              cycle_wrench: dict[str, dict[str, np.ndarray]] | None = None) -> dict[str, object]:
+    """Gait figures of the step and its cycle (see docs/walking.md for the definitions).
+
+    ``cycle_wrench``: the cycle's ``FootContact.foot_wrench`` when the caller has it already.
+    """
     sk, contact = pred.skeleton, pred.contact
     names = sk.dof_names
     T = pred.step_time
@@ -130,7 +133,8 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution,
         ratio = np.where(uc[2::3] > 1.0, np.maximum(np.abs(uc[0::3]), np.abs(uc[1::3]))
                          / uc[2::3], 0.0)
         ratio_fine = np.where(u[2::3] > 1.0, np.hypot(u[0::3], u[1::3]) / u[2::3], 0.0)
-    wc = contact.foot_wrench(cycle.q, cycle.controls[contact.name])
+    wc = cycle_wrench if cycle_wrench is not None else contact.foot_wrench(
+        cycle.q, cycle.controls[contact.name])
     summary: dict[str, object] = {
         "wall_time_s": wall_time,
         "dof": sk.nv,
@@ -141,7 +145,7 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution,
         "cadence_steps_min": 60.0 / T,
         "stance_fraction": float(np.mean(on[lead_side][:-1])),
         "double_support_fraction": float(np.mean(both[:-1])),
-        "peak_vertical_grf_bw": _peaks(tf, fz_lead, prominence=0.05),
+        "peak_vertical_grf_bw": _peaks(fz_lead, prominence=0.05),
         "symmetry_residual": pred.symmetry.residual(step.q, step.v),
         "max_penetration_m": float(max(0.0, -float(np.min(x[2])))),
         "max_slip_speed_m_s": float(np.max(slip[loaded_pts])) if loaded_pts.any() else 0.0,

@@ -52,9 +52,8 @@ if TYPE_CHECKING:
     from predyn.transcription.base import SymbolicTrajectory
 
 GRAVITY = 9.81  # m/s^2
-#: Scale of the ground-distance rows (m) and of the point-velocity rows (m/s).
+#: Scale of the ground-distance rows (m).
 POSITION_SCALE = 0.05
-VELOCITY_SCALE = 1.0
 
 
 # -- kinematics -----------------------------------------------------------------------------

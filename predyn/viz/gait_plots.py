@@ -8,13 +8,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from predyn.viz.plots import save_png  # noqa: E402
+from predyn.viz.plots import plt, save_png  # plots selects the Agg backend first
 
 JOINTS = ("hip_flexion", "knee_flexion", "ankle_flexion")
 LABELS = {"hip_flexion": "hip flexion", "knee_flexion": "knee flexion",
