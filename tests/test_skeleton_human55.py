@@ -359,3 +359,19 @@ def test_sagittal_model_matches_human55(tmp_path, h55, arms):
     jl, jr = model.getJointId("left_ankle_flexion"), model.getJointId("right_ankle_flexion")
     np.testing.assert_array_equal(model.inertias[jr].inertia,
                                   S @ model.inertias[jl].inertia @ S)
+
+
+def test_skeleton_physical_facts_come_from_the_model():
+    sk = Skeleton.from_urdf(MODELS / "human55.urdf", visuals=False)
+    np.testing.assert_allclose(sk.gravity, sk.model.gravity.linear)
+    assert sk.body_weight == pytest.approx(sk.total_mass * np.linalg.norm(sk.gravity))
+    sk.model.gravity.linear = np.array([0.0, 0.0, -1.62])  # the moon: the weight follows
+    assert sk.body_weight == pytest.approx(sk.total_mass * 1.62)
+    twins = sk.twin_dofs
+    names = sk.dof_names
+    i = names.index("left_knee_flexion")
+    assert names[twins[i]] == "right_knee_flexion" and twins[twins[i]] == i
+    assert all(names[twins[k]] == names[k] for k in range(len(names))
+               if not names[k].startswith(("left_", "right_")))
+    rot = set(sk.rotational_dofs)
+    assert names.index("pelvis_tx") not in rot and i in rot

@@ -157,4 +157,46 @@ class Skeleton:
 
     @property
     def total_mass(self) -> float:
+        """Mass of every segment (kg), carried loads added to the model included."""
         return float(sum(inertia.mass for inertia in self.model.inertias))
+
+    @property
+    def gravity(self) -> np.ndarray:
+        """The model's gravity vector (m/s^2, world frame): Pinocchio's ``model.gravity``.
+
+        The one source of g in predyn: Pinocchio's RNEA uses it, so every weight and every
+        scale derived from g agrees with the equations of motion.
+        """
+        return np.array(self.model.gravity.linear, dtype=float)
+
+    @property
+    def gravity_magnitude(self) -> float:
+        """|g| (m/s^2)."""
+        return float(np.linalg.norm(self.gravity))
+
+    @property
+    def body_weight(self) -> float:
+        """m |g| (N): the weight of the model as it is (loads added to it included)."""
+        return self.total_mass * self.gravity_magnitude
+
+    @property
+    def rotational_dofs(self) -> list[int]:
+        """Velocity indices of the rotational DOF (rad, N m): all but prismatic joints'."""
+        translations = set(self.translations)
+        return [i for i, name in enumerate(self.dof_names) if name not in translations]
+
+    @property
+    def twin_dofs(self) -> np.ndarray:
+        """(nv,) int: for each DOF the index of its left-right twin (itself when central).
+
+        Raises :class:`ModelError` when a ``left_``/``right_`` DOF has no twin.
+        """
+        names = self.dof_names
+        out = np.empty(len(names), dtype=int)
+        for i, name in enumerate(names):
+            twin = twin_name(name)
+            if twin not in names:
+                raise ModelError(f"DOF {name!r} has no left-right twin {twin!r}",
+                                 file=str(self.path) if self.path else None)
+            out[i] = names.index(twin)
+        return out
