@@ -11,19 +11,27 @@ import pytest
 
 from predyn.dynamics.mirror import mirror_map
 from predyn.skeleton import Skeleton
+from predyn.studies.walk_schedule import GaitSchedule
 from predyn.task.contact import (
     ContactPoint,
-    FootContact,
-    GaitSchedule,
+    PointContact,
+    Separation,
     independent_rows,
-    step_loaded,
 )
 from predyn.task.loads import PointLoad, add_loads
 
 ROOT = Path(__file__).resolve().parents[1]
 MODELS = {name: ROOT / "models" / f"{name}.urdf" for name in ("human55", "sagittal")}
-POINTS = [ContactPoint(f"{s}_{n}", s, "heel" if n == "heel" else "forefoot")
-          for s in ("left", "right") for n in ("heel", "met1", "met5", "toe")]
+POINTS = [ContactPoint(f"{s}_{n}", s) for s in ("left", "right")
+          for n in ("heel", "met1", "met5", "toe")]
+KINDS = [(p.frame, p.group, "heel" if p.frame.endswith("heel") else "forefoot")
+         for p in POINTS]
+
+
+def _step_schedule(sched: GaitSchedule | None = None, leading: str = "right",
+                   points: list[ContactPoint] = POINTS):
+    kinds = [k for k in KINDS if k[0] in {p.frame for p in points}]
+    return (sched or GaitSchedule()).contact_schedule(kinds, leading, span="step")
 
 
 def _skeleton(name: str) -> Skeleton:
@@ -36,7 +44,7 @@ def test_schedule_fractions() -> None:
     """Perry's events on a 21-point step: heel strike, foot flat, opposite toe off, heel off."""
     sched = GaitSchedule(foot_flat=0.08, heel_off=0.31, toe_off=0.60)
     assert sched.double_support == pytest.approx(0.10)
-    L = step_loaded(POINTS, sched, "right", 21)
+    L = _step_schedule(sched).loaded_at([p.frame for p in POINTS], 21)
     s = np.linspace(0, 1, 21)
     right_heel, right_toe = L[4], L[7]
     left_heel, left_toe = L[0], L[3]
@@ -58,7 +66,7 @@ def test_independent_rows() -> None:
 @pytest.mark.parametrize("name", ["human55", "sagittal"])
 def test_contact_kinematics_match_pinocchio(name: str) -> None:
     sk = _skeleton(name)
-    fc = FootContact(sk, POINTS, GaitSchedule())
+    fc = PointContact(sk, POINTS, _step_schedule())
     rng = np.random.default_rng(1)
     q = rng.normal(size=(sk.nq, 3)) * 0.3
     v = rng.normal(size=(sk.nv, 3))
@@ -86,7 +94,7 @@ def test_contact_kinematics_match_pinocchio(name: str) -> None:
 
 def test_points_on_ground_at_standing() -> None:
     sk = _skeleton("human55")
-    fc = FootContact(sk, POINTS, GaitSchedule())
+    fc = PointContact(sk, POINTS, _step_schedule())
     x = fc.positions_at(np.zeros((sk.nq, 1)))
     np.testing.assert_allclose(x[2], 0.0, atol=1e-12)
 
@@ -96,7 +104,7 @@ def test_mirror_map(name: str) -> None:
     """mirror(q) moves the contact points of one foot onto the mirrored points of the other."""
     sk = _skeleton(name)
     m = mirror_map(sk)
-    fc = FootContact(sk, POINTS, GaitSchedule())
+    fc = PointContact(sk, POINTS, _step_schedule())
     rng = np.random.default_rng(2)
     lo, hi = sk.position_limits
     q = np.clip(rng.normal(size=(sk.nq, 1)) * 0.2, lo[:, None], hi[:, None])
@@ -128,9 +136,8 @@ def test_point_load_adds_mass_and_moves_com() -> None:
 def test_mirrored_end_loads_the_last_point_as_the_twin_of_the_first() -> None:
     """The other foot's heel strike at T is the mirror image of this one's at 0."""
     sk = _skeleton("human55")
-    sched = GaitSchedule()
-    plain = FootContact(sk, POINTS, sched, leading="right")
-    mirrored = FootContact(sk, POINTS, sched, leading="right", mirrored_end=True)
+    plain = PointContact(sk, POINTS, _step_schedule())
+    mirrored = PointContact(sk, POINTS, _step_schedule(), end="mirror")
     twin = mirrored.twin_indices()
     L = mirrored.loaded(21)
     assert np.array_equal(L[:, -1], L[twin, 0])
@@ -151,8 +158,8 @@ def test_foot_distance_rows_keep_the_feet_apart() -> None:
     for name, expected in (("human55", True), ("sagittal", False)):
         sk = _skeleton(name)
         pts = [p for p in POINTS if sk.model.existFrame(p.frame)]
-        contact = FootContact(sk, pts, GaitSchedule(), min_foot_distance=0.05,
-                              mirrored_end=True)
+        contact = PointContact(sk, pts, _step_schedule(points=pts), end="mirror",
+                               separation=Separation("left", "right", 0.05))
         problem = Problem(sk, Horizon.fixed(0.5), TorqueSquare(), forces=[contact])
         nlp = HermiteSimpson(4).transcribe(problem, lambda t, sk=sk: {
             k: np.zeros((sk.nv, t.size)) for k in ("q", "v", "a")} | {
@@ -161,12 +168,12 @@ def test_foot_distance_rows_keep_the_feet_apart() -> None:
         if not expected:
             continue
         rows = nlp.constraint_groups["foot_distance"]
-        n_left = sum(p.side == "left" for p in pts)
+        n_left = sum(p.group == "left" for p in pts)
         assert rows.stop - rows.start == (2 * 4 + 1 - 1) * n_left * (len(pts) - n_left)
         g = np.asarray(ca.Function("g", [nlp.x], [nlp.g])(nlp.x0)).ravel()[rows]
         y = contact.positions_at(np.zeros((sk.nq, 1)))[1, 0]
-        left = [i for i, p in enumerate(pts) if p.side == "left"]
-        right = [i for i, p in enumerate(pts) if p.side == "right"]
+        left = [i for i, p in enumerate(pts) if p.group == "left"]
+        right = [i for i, p in enumerate(pts) if p.group == "right"]
         gaps = np.array([y[i] - y[k] for i in left for k in right])
         assert np.allclose(g[:gaps.size] * 0.05, gaps)  # rows scaled by POSITION_SCALE
         assert nlp.lbg[rows][0] == pytest.approx(0.05 / 0.05)

@@ -91,7 +91,7 @@ def test_motion_between_nodes(result) -> None:
     s = step.summary
     assert s["max_penetration_m"] < 2e-3
     assert s["max_slip_m"] < 5e-3  # drift of a loaded point between collocation points
-    vmax = pred.skeleton.velocity_limits[walk_summary.revolute_dofs(pred.skeleton)].max()
+    vmax = pred.skeleton.velocity_limits[pred.skeleton.rotational_dofs].max()
     assert s["max_joint_speed_rad_s"] <= 1.05 * vmax
     tf = np.linspace(0, step.final_time, 10 * NODES + 1)
     a = step.sample(tf)["a"]

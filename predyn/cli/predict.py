@@ -10,7 +10,8 @@ from pathlib import Path
 from predyn.cli.export import CHOICES as EXPORT_CHOICES
 
 #: task name -> module with ``run(cfg, out, log) -> Solution`` and ``report(solution) -> str``.
-RUNNERS = {"trajectory": "predyn.studies.trajectory", "walk": "predyn.studies.walk"}
+RUNNERS = {"trajectory": "predyn.studies.trajectory", "walk": "predyn.studies.walk",
+           "stride": "predyn.studies.walk"}
 
 
 def register(sub: argparse._SubParsersAction) -> None:

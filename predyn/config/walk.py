@@ -30,6 +30,8 @@ STEP_LENGTH_RANGE = (0.2, 1.2)  # m
 STEP_TIME_RANGE = (0.25, 1.5)  # s
 DEFAULT_SPEED = 1.3  # m/s
 DEFAULT_STEP_LENGTH = 0.68  # m (Murray et al.: women 0.66 m, men 0.79 m)
+#: Going (tread depth) of stairs people climb step over step (building codes: >= 0.25-0.28 m).
+STAIR_GOING_RANGE = (0.25, 0.40)  # m
 
 
 class GeneratedModel(Strict):
@@ -90,6 +92,33 @@ class ActuatorConfig(Strict):
 
     #: activation time constant (s; PredSim: 0.035). 0: the effort is on the torques.
     time_constant: Annotated[Real, Field(ge=0.0, le=0.2)] = 0.035
+
+
+class GroundConfig(Strict):
+    """The ground walked on (``predyn.task.contact.ground``).
+
+    ``flat``: the floor; ``incline``: a plane rising at ``angle`` degrees along the walking
+    direction (negative: downhill); ``stairs``: a stair of ``rise`` (m) per step with one
+    tread per step (its going is the step length), climbed step over step.
+    """
+
+    kind: Literal["flat", "incline", "stairs"] = "flat"
+    #: incline: slope (deg; ramps are walked up to ~10-15 deg, ADA ramps <= 4.8 deg)
+    angle: Annotated[Real, Field(ge=-15.0, le=15.0)] | None = None
+    #: stairs: height of each step (m; building codes: 0.10-0.20 m, typically ~0.17 m)
+    rise: Annotated[Real, Field(gt=0.0, le=0.25)] | None = None
+
+    @model_validator(mode="after")
+    def _keys_of_kind(self) -> GroundConfig:
+        if self.kind == "incline" and self.angle is None:
+            raise ValueError("an incline needs angle (deg)")
+        if self.kind == "stairs" and self.rise is None:
+            raise ValueError("stairs need rise (m)")
+        if self.kind != "incline" and self.angle is not None:
+            raise ValueError(f"angle only with kind: incline (kind is {self.kind})")
+        if self.kind != "stairs" and self.rise is not None:
+            raise ValueError(f"rise only with kind: stairs (kind is {self.kind})")
+        return self
 
 
 class LoadConfig(Strict):
@@ -156,6 +185,7 @@ class WalkConfig(Strict):
     step_time: PositiveFloat | None = None  # s
     leading: Literal["left", "right"] = "right"
     contact: ContactConfig = ContactConfig()
+    ground: GroundConfig = GroundConfig()
     loads: list[LoadConfig] = []
     passive_moments: PassiveConfig = PassiveConfig()
     actuators: ActuatorConfig = ActuatorConfig()
@@ -186,6 +216,11 @@ class WalkConfig(Strict):
                                         "three"))
             return errors
         v, L, T = self.gait()
+        if self.ground.kind == "stairs" and not STAIR_GOING_RANGE[0] <= L <= STAIR_GOING_RANGE[1]:
+            errors.append(("step_length", f"expected a step length (the stair's going, one "
+                                          f"tread per step) in [{STAIR_GOING_RANGE[0]}, "
+                                          f"{STAIR_GOING_RANGE[1]}] m on stairs, got {L:.3g} m"))
+            return errors
         for key, x, (lo, hi), unit, what in (
                 ("speed", v, SPEED_RANGE, "m/s", "people walk at 0.5-2.0 m/s, preferred "
                                                 "1.2-1.4 m/s; above ~2.5 m/s they run"),

@@ -21,9 +21,10 @@ def cycle_folder(folder: Path, step: bool = False) -> Path:
     return Path(folder)
 
 
-def full_cycle(step: Solution, mirror: object, forward_dof: int, step_length: float,
+def full_cycle(step: Solution, mirror: object, shift: np.ndarray,
                control_mirror=None) -> Solution:  # noqa: ANN001
-    """The gait cycle: the step, then its mirror image shifted by L in x and T in time.
+    """The gait cycle: the step, then its mirror image moved by ``shift`` (nq,: the step's
+    displacement, L e_x on level ground; m) and by T in time.
 
     The second half's points continue the collocation pattern (node, midpoint, node, ...), so
     the cycle is a valid :class:`Solution` with 4N+1 points whose ``sample`` works over
@@ -31,8 +32,7 @@ def full_cycle(step: Solution, mirror: object, forward_dof: int, step_length: fl
     swap feet, lateral components change sign); without it controls are dropped.
     """
     T = step.final_time
-    shift = np.zeros(step.q.shape[0])
-    shift[forward_dof] = step_length
+    shift = np.asarray(shift, float)
     act = step.actuated
 
     def cat(a: np.ndarray, b: np.ndarray) -> np.ndarray:

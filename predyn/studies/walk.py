@@ -19,6 +19,7 @@ Gait figures: ``predyn.studies.walk_summary``.
 
 from __future__ import annotations
 
+import copy
 import re
 import sys
 import time
@@ -47,8 +48,15 @@ from predyn.solution.solution import PASSIVE_EXTRA
 from predyn.solve import IpoptSolver
 from predyn.studies import gait_library
 from predyn.studies.trajectory import check_ipopt_options
-from predyn.studies.walk_guess import SIDES, guess_from, kinematic_guess
-from predyn.studies.walk_summary import grf_csv, revolute_dofs, summarize
+from predyn.studies.walk_guess import (
+    SIDES,
+    guess_from,
+    kinematic_guess,
+    on_ground,
+    place_stairs,
+)
+from predyn.studies.walk_schedule import GaitSchedule
+from predyn.studies.walk_summary import grf_csv, summarize
 from predyn.study import Study
 from predyn.task import (
     BoundaryCondition,
@@ -60,15 +68,18 @@ from predyn.task import (
     WeightedSum,
 )
 from predyn.task.contact import (
-    GRAVITY,
     ContactForceSquare,
     ContactPoint,
-    FootContact,
-    GaitSchedule,
+    FlatGround,
+    Ground,
+    InclinedPlane,
+    PointContact,
+    Separation,
+    Stairs,
 )
 from predyn.task.loads import PointLoad, add_loads
 from predyn.task.passive import PassiveMoments
-from predyn.task.symmetry import MirrorSymmetry
+from predyn.task.symmetry import MirrorSymmetry, Periodicity
 from predyn.transcription import HermiteSimpson
 from predyn.transcription.hermite_simpson import interpolate_quadratic
 
@@ -87,18 +98,31 @@ class WalkPrediction:
     skeleton: Skeleton
     problem: Problem
     study: Study
-    contact: FootContact
-    symmetry: MirrorSymmetry
+    contact: PointContact
+    symmetry: MirrorSymmetry | Periodicity
     mirror: object
     speed: float
     step_length: float
     step_time: float
     body_weight: float  # N (subject with model mass, without carried loads)
     passive: PassiveMoments | None = None
+    #: contact frame -> ``heel`` or ``forefoot`` (the gait schedule's kinds)
+    point_kinds: dict[str, str] | None = None
+    gait_schedule: GaitSchedule | None = None
 
     @property
-    def forward_dof(self) -> int:
-        return self.symmetry.forward_dof
+    def is_stride(self) -> bool:
+        return self.config.task == "stride"
+
+    @property
+    def horizon_time(self) -> float:
+        """T of the NLP (s): a step, or a stride of two steps."""
+        return 2 * self.step_time if self.is_stride else self.step_time
+
+    @property
+    def shift(self) -> np.ndarray:
+        """The step's displacement d (nq,) of the symmetry q(T) = mirror(q(0)) + d."""
+        return self.symmetry.shift(self.skeleton.nq)
 
 
 # -- building -------------------------------------------------------------------------------
@@ -156,11 +180,12 @@ def build(cfg: WalkConfig, out: Path | None = None,
     if not skeleton.is_euclidean:
         raise ConfigError("the walk needs a model with q in R^nv (no free-flyer)", file=file,
                           key="model")
-    body_weight = skeleton.total_mass * GRAVITY
+    body_weight = skeleton.body_weight
     for key in ("pelvis_tx",):
         if key not in names:
             raise ConfigError(f"model has no DOF {key!r}", file=file, key="model")
 
+    stride = cfg.task == "stride"
     loads = []
     for i, ld in enumerate(cfg.loads):
         loads.append(PointLoad(ld.segment, ld.mass, tuple(ld.offset)))
@@ -169,7 +194,7 @@ def build(cfg: WalkConfig, out: Path | None = None,
                               key=f"loads.{i}.segment")
     add_loads(skeleton, loads)
 
-    points = []
+    points, kinds = [], []
     for kind, key, names_ in (("heel", "contact.heel_points", cfg.contact.heel_points),
                               ("forefoot", "contact.forefoot_points",
                                cfg.contact.forefoot_points)):
@@ -179,37 +204,61 @@ def build(cfg: WalkConfig, out: Path | None = None,
                 if not model.existFrame(frame):
                     raise ConfigError(f"model has no contact frame {frame!r}", file=file,
                                       key=key)
-                points.append(ContactPoint(frame, side, kind))
+                points.append(ContactPoint(frame, side))
+                kinds.append(kind)
     if not cfg.contact.heel_points or not cfg.contact.forefoot_points:
         raise ConfigError("expected at least one point", file=file,
                           key="contact.heel_points" if not cfg.contact.heel_points
                           else "contact.forefoot_points")
     sc = cfg.contact.schedule
-    schedule = GaitSchedule(sc.foot_flat, sc.heel_off, sc.toe_off)
-    contact = FootContact(skeleton, points, schedule, leading=cfg.leading, mu=cfg.contact.mu,
-                          clearance=cfg.contact.clearance, mirrored_end=True,
-                          min_foot_distance=cfg.contact.min_foot_distance)
-
+    gait = GaitSchedule(sc.foot_flat, sc.heel_off, sc.toe_off)
+    schedule = gait.contact_schedule([(p.frame, p.group, k) for p, k in zip(points, kinds,
+                                                                            strict=True)],
+                                     cfg.leading, span="stride" if stride else "step")
     speed, step_length, step_time = cfg.gait()
+    ground = walk_ground(cfg, step_length)
+    contact = PointContact(skeleton, points, schedule, ground=ground, mu=cfg.contact.mu,
+                           clearance=cfg.contact.clearance,
+                           end="periodic" if stride else "mirror",
+                           separation=Separation("left", "right",
+                                                 cfg.contact.min_foot_distance))
+
     try:
         mirror = mirror_map(skeleton)
     except ModelError as exc:
-        raise ConfigError(f"model is not left-right symmetric: {exc.detail}", file=file,
-                          key="model") from None
+        if not stride:  # a stride needs no mirror (it serves only to start from a step)
+            raise ConfigError(f"model is not left-right symmetric: {exc.detail}", file=file,
+                              key="model") from None
+        mirror = None
     tx = names.index("pelvis_tx")
     actuated = np.flatnonzero(np.isfinite(skeleton.effort_limits))
-    symmetry = MirrorSymmetry(
-        mirror, tx, step_length, tau_mirror=MirrorSymmetry.torque_mirror(mirror, actuated),
-        control_mirrors={contact.name: (contact.mirror_matrix(), contact.control_scale(),
-                                        contact.cyclic_rows)})
+    shift = np.zeros(skeleton.nq)
+    shift[tx] = step_length
+    rise = step_rise(ground, step_length)
+    if rise != 0.0:
+        if "pelvis_tz" not in names:
+            raise ConfigError("walking up or down needs a model with a pelvis_tz DOF",
+                              file=file, key="ground")
+        shift[names.index("pelvis_tz")] = rise
+    if stride:  # two steps: q(T) = q(0) + 2 d, and forces and torques periodic
+        symmetry = Periodicity(2 * shift, n_tau=len(actuated), control_rows={
+            contact.name: (contact.control_scale(), contact.cyclic_rows)})
+    else:
+        symmetry = MirrorSymmetry(
+            mirror, shift, tau_mirror=MirrorSymmetry.torque_mirror(mirror, actuated),
+            control_mirrors={contact.name: (contact.mirror_matrix(), contact.control_scale(),
+                                            contact.cyclic_rows)})
     q_start = np.full(skeleton.nq, np.nan)
     q_start[tx] = 0.0
     constraints = [symmetry, BoundaryCondition("start", q=q_start)]
 
+    if stride:
+        scale_torque_capacity(skeleton, actuated, cfg.torque_capacity, file)
     bounds = Bounds.from_skeleton(skeleton, actuated,
                                   acceleration_limit=cfg.solver.acceleration_limit)
-    narrow_joint_ranges(skeleton, bounds, cfg.joint_ranges, file)
-    weights = joint_weights(skeleton, actuated, cfg.measure_config().joint_weights, file)
+    narrow_joint_ranges(skeleton, bounds, cfg.joint_ranges, file, twins=not stride)
+    weights = joint_weights(skeleton, actuated, cfg.measure_config().joint_weights, file,
+                            twins=not stride)
     effort = effort_measure(cfg, weights)
     measure = effort
     if cfg.contact.force_regularization > 0:
@@ -233,7 +282,8 @@ def build(cfg: WalkConfig, out: Path | None = None,
         bounds.q_lower, bounds.q_upper = passive.model.holdable_range(
             bounds.q_lower, bounds.q_upper, skeleton.effort_limits)
         forces.append(passive)
-    problem = Problem(skeleton, Horizon.fixed(step_time), measure, constraints,
+    problem = Problem(skeleton, Horizon.fixed(2 * step_time if stride else step_time),
+                      measure, constraints,
                       forces=forces, actuated=actuated, bounds=bounds)
     s = cfg.solver
     study = Study(problem, HermiteSimpson(cfg.transcription.nodes,
@@ -249,7 +299,33 @@ def build(cfg: WalkConfig, out: Path | None = None,
                               options={**WALK_IPOPT_OPTIONS, **cfg.solver.ipopt}),
                   restarts=cfg.solver.restarts, log=log)
     return WalkPrediction(cfg, skeleton, problem, study, contact, symmetry, mirror, speed,
-                          step_length, step_time, body_weight, passive)
+                          step_length, step_time, body_weight, passive,
+                          point_kinds={p.frame: k for p, k in zip(points, kinds, strict=True)},
+                          gait_schedule=gait)
+
+
+def walk_ground(cfg: WalkConfig, step_length: float) -> Ground:
+    """The config's ground. A stair has one tread per step (going = step length); where its
+    first nosing lies is set from the initial guess (:func:`place_stairs`)."""
+    g = cfg.ground
+    if g.kind == "incline":
+        return InclinedPlane(float(np.radians(g.angle)))
+    if g.kind == "stairs":
+        return Stairs(g.rise, step_length, count=STAIR_STEPS, start=0.0)
+    return FlatGround()
+
+
+#: Steps of a stair the walk sees: the trailing foot's, the leading foot's, the next one.
+STAIR_STEPS = 3
+
+
+def step_rise(ground: Ground, step_length: float) -> float:
+    """How much higher (m) the body is after one step on this ground."""
+    if isinstance(ground, InclinedPlane):
+        return float(step_length * np.tan(ground.angle))
+    if isinstance(ground, Stairs):
+        return float(ground.rise)
+    return 0.0
 
 
 def effort_measure(cfg: WalkConfig, weights: np.ndarray | None) -> TorqueSquare:
@@ -260,8 +336,23 @@ def effort_measure(cfg: WalkConfig, weights: np.ndarray | None) -> TorqueSquare:
     return TorqueSquare(weights=weights, normalize=kind == "effort")
 
 
+def scale_torque_capacity(skeleton: Skeleton, actuated: np.ndarray,
+                          capacity: dict[str, float], file: str) -> None:
+    """Multiply the torque limit of each named actuated DOF by its factor (a stride's
+    ``torque_capacity``: a weak muscle group), in the model itself, so that the bounds, the
+    effort's normalization and the passive moments' holdable range all see it."""
+    names = skeleton.dof_names
+    act_names = [names[i] for i in actuated]
+    for joint, factor in capacity.items():
+        if joint not in act_names:
+            raise ConfigError(f"model has no actuated joint {joint!r}", file=file,
+                              key=f"torque_capacity.{joint}")
+        i = names.index(joint)
+        skeleton.model.effortLimit[i] = float(skeleton.model.effortLimit[i]) * factor
+
+
 def joint_weights(skeleton: Skeleton, actuated: np.ndarray, given: dict[str, float] | None,
-                  file: str) -> np.ndarray | None:
+                  file: str, twins: bool = True) -> np.ndarray | None:
     """Per actuated DOF the config's ``measure.joint_weights`` (1 where not named).
 
     A weight applies to the named DOF and its left-right twin, like ``joint_ranges``: the step
@@ -276,7 +367,7 @@ def joint_weights(skeleton: Skeleton, actuated: np.ndarray, given: dict[str, flo
         if joint not in act_names:
             raise ConfigError(f"model has no actuated joint {joint!r}", file=file,
                               key=f"measure.joint_weights.{joint}")
-        twin = twin_name(joint)
+        twin = twin_name(joint) if twins else joint
         if twin != joint and twin in given and given[twin] != p:
             raise ConfigError(f"expected the same weight as its twin {twin!r} ({given[twin]:g}) "
                               f"on a symmetric step, got {p:g}", file=file,
@@ -287,13 +378,15 @@ def joint_weights(skeleton: Skeleton, actuated: np.ndarray, given: dict[str, flo
 
 
 def narrow_joint_ranges(skeleton: Skeleton, bounds: Bounds,
-                        ranges: dict[str, tuple[float, float]], file: str) -> None:
+                        ranges: dict[str, tuple[float, float]], file: str,
+                        twins: bool = True) -> None:
     """Apply the config's ``joint_ranges`` (deg for rotations, m for translations) to q bounds.
 
-    Each range must lie inside the model's own range; it applies to the DOF and its twin.
+    Each range must lie inside the model's own range; it applies to the DOF and (``twins``,
+    a symmetric step) its twin.
     """
     names = skeleton.dof_names
-    rotational = set(revolute_dofs(skeleton))
+    rotational = set(skeleton.rotational_dofs)
     for name, (lo, hi) in ranges.items():
         key = f"joint_ranges.{name}"
         if name not in names:
@@ -301,7 +394,7 @@ def narrow_joint_ranges(skeleton: Skeleton, bounds: Bounds,
         if not lo < hi:
             raise ConfigError(f"expected [lower, upper] with lower < upper, got [{lo}, {hi}]",
                               file=file, key=key)
-        for dof in {name, twin_name(name)} & set(names):
+        for dof in {name, twin_name(name) if twins else name} & set(names):
             i = names.index(dof)
             unit = np.radians if i in rotational else (lambda x: x)
             a, b = float(unit(lo)), float(unit(hi))
@@ -369,7 +462,7 @@ def sagittal_stage_config(cfg: WalkConfig, pred: WalkPrediction,
 # -- post-processing ------------------------------------------------------------------------
 def control_mirror(pred: WalkPrediction):  # noqa: ANN201
     """Mirror of the force elements' unknowns: the contact forces by
-    ``FootContact.mirror_matrix`` (each point its twin's force, f_y flipped); elements
+    ``PointContact.mirror_matrix`` (each point its twin's force, f_y flipped); elements
     without unknowns (passive moments) as they are."""
     P = pred.contact.mirror_matrix()
 
@@ -381,16 +474,16 @@ def control_mirror(pred: WalkPrediction):  # noqa: ANN201
 
 def add_foot_extras(pred: WalkPrediction, sol: Solution) -> dict[str, dict[str, np.ndarray]]:
     """Put ``grf_<side>`` and ``cop_<side>`` (3, M) into ``sol.extras``; return the wrench."""
-    wrench = pred.contact.foot_wrench(sol.q, sol.controls[pred.contact.name])
+    wrench = pred.contact.group_wrench(sol.q, sol.controls[pred.contact.name])
     x0 = np.asarray(pred.contact.positions(np.zeros(pred.skeleton.nq)))
     for side, w in wrench.items():
         sol.extras[f"grf_{side}"] = w["grf"]
         sol.extras[f"cop_{side}"] = w["cop"]
         # CoP in sole coordinates (m): relative to the foot's first forefoot point (on the
         # ground from foot flat to toe off), moved to where that point is at q = 0.
-        ids = pred.contact.side_indices(side)
-        ref = next((k for k, i in enumerate(ids) if pred.contact.points[i].kind == "forefoot"),
-                   0)
+        ids = pred.contact.group_indices(side)
+        ref = next((k for k, i in enumerate(ids)
+                    if pred.point_kinds[pred.contact.points[i].frame] == "forefoot"), 0)
         shift = x0[:, ids[ref]][:, None] - w["points"][:, :, ref]
         shift[2] = 0.0
         sol.extras[f"cop_{side}_sole"] = w["cop"] + shift
@@ -401,9 +494,13 @@ def postprocess(pred: WalkPrediction, step: Solution, out: Path | None,
                 wall_start: float) -> tuple[Solution, Solution]:
     """Extras, the cycle and the summary; write everything into ``out`` when given."""
     add_foot_extras(pred, step)
-    cycle = full_cycle(step, pred.mirror, pred.forward_dof, pred.step_length,
-                       control_mirror(pred))
-    wrench = add_foot_extras(pred, cycle)
+    if pred.is_stride:  # the stride is the cycle
+        cycle = copy.deepcopy(step)
+        cycle.summary = {"of": "gait cycle (the stride)"}
+        wrench = add_foot_extras(pred, cycle)
+    else:
+        cycle = full_cycle(step, pred.mirror, pred.shift, control_mirror(pred))
+        wrench = add_foot_extras(pred, cycle)
     if pred.passive is not None:  # for exports: net joint moment = tau + tau_passive
         for sol in (step, cycle):
             sol.extras[PASSIVE_EXTRA] = pred.passive.moments(sol.q, sol.v)
@@ -427,7 +524,7 @@ def postprocess(pred: WalkPrediction, step: Solution, out: Path | None,
 def foot_outlines(pred: WalkPrediction) -> dict[str, np.ndarray]:
     """Per foot the (x, y) of its contact points at q = 0 (m): the outline of the sole."""
     x0 = np.asarray(pred.contact.positions(np.zeros(pred.skeleton.nq)))
-    return {side: x0[:2, pred.contact.side_indices(side)] for side in SIDES}
+    return {side: x0[:2, pred.contact.group_indices(side)] for side in SIDES}
 
 
 def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
@@ -442,18 +539,25 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
     guess = kinematic_guess(pred)
     start = cfg.solver.initial_guess
     if start == "library":
-        gait = None if cold else gait_library.nearest(pred)
+        gait = None if cold or (pred.is_stride and pred.mirror is None) else \
+            gait_library.nearest(pred)
         if gait is not None:
             if log is not None:
                 print(f"[start] from the library gait {gait.folder.name} ({gait.speed:.2f} m/s, "
                       f"step {gait.step_length:.2f} m); --cold to start without it", file=log)
-            multipliers = gait_library.library_multipliers(gait)
-            scales = gait_library.library_scale_guess(pred, gait)
+            # the library's gaits walk on flat ground: on another ground their motion is a
+            # start, but their multipliers and scales belong to another NLP
+            # (and a stride's NLP is not a step's)
+            same_nlp = isinstance(pred.contact.ground, FlatGround) and not pred.is_stride
+            multipliers = gait_library.library_multipliers(gait) if same_nlp else None
+            scales = gait_library.library_scale_guess(pred, gait) if same_nlp else None
             if multipliers is not None and scales is not None:
                 # the NLP the multipliers belong to: scaled from the same guess
                 pred.study.transcription.scale_guess = scales
-            step = pred.study.solve(gait_library.library_guess(pred, gait), warm_start=True,
-                                    keep_failed=out, multipliers=multipliers)
+            start_guess = (stride_library_guess(pred, gait) if pred.is_stride
+                           else gait_library.library_guess(pred, gait))
+            step = pred.study.solve(ground_start(pred, start_guess),
+                                    warm_start=True, keep_failed=out, multipliers=multipliers)
             step.summary["start"] = f"library:{gait.folder.name}"
             step, _ = postprocess(pred, step, out, t0)
             return step
@@ -463,16 +567,33 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
         stage.study.name = "sagittal stage"
         if log is not None:
             print(f"[stage] sagittal model ({stage.skeleton.nv} DOF) first", file=log)
-        first = stage.study.solve(kinematic_guess(stage))
+        first = stage.study.solve(ground_start(stage, kinematic_guess(stage)))
         if first.converged:
             first.summary["contact_frames"] = [p.frame for p in stage.contact.points]
             guess = guess_from(pred, first)
         elif log is not None:
             print("[stage] sagittal stage did not converge; starting from the pattern",
                   file=log)
-    step = pred.study.solve(guess, keep_failed=out)
+    step = pred.study.solve(ground_start(pred, guess), keep_failed=out)
     step, _ = postprocess(pred, step, out, t0)
     return step
+
+
+def stride_library_guess(pred: WalkPrediction, gait: gait_library.LibraryGait):  # noqa: ANN201
+    """A stride's start from a library step: the step and its mirror image (the gait cycle),
+    stretched to the stride's time."""
+    step = gait.solution
+    shift = np.zeros(pred.skeleton.nq)
+    shift[pred.skeleton.dof_names.index("pelvis_tx")] = gait.step_length
+    cycle = full_cycle(step, pred.mirror, shift, control_mirror(pred))
+    return cycle.resampled_guess(pred.horizon_time)
+
+
+def ground_start(pred: WalkPrediction, provider):  # noqa: ANN001, ANN201 - a GuessProvider
+    """A guess made for the walk's ground: a stair placed under its feet, then the guess
+    lifted onto the ground (on flat ground the guess as it is)."""
+    place_stairs(pred, provider)
+    return on_ground(pred, provider)
 
 
 def report(solution: Solution) -> str:

@@ -12,7 +12,6 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from predyn.solution import Solution
-from predyn.task.contact import GRAVITY
 
 if TYPE_CHECKING:
     from predyn.studies.walk import WalkPrediction
@@ -78,8 +77,8 @@ def kinematic_guess(pred: WalkPrediction):  # noqa: ANN201 - a GuessProvider
             q[tz] -= zmin
         return q
 
-    body_weight = sk.total_mass * GRAVITY
-    ds = 2 * contact.schedule.double_support  # fraction of the step
+    body_weight = sk.body_weight
+    ds = 2 * pred.gait_schedule.double_support  # fraction of the step
 
     def provider(times: np.ndarray) -> dict[str, np.ndarray]:
         times = np.asarray(times, dtype=float)
@@ -93,10 +92,12 @@ def kinematic_guess(pred: WalkPrediction):  # noqa: ANN201 - a GuessProvider
         loaded = contact.loaded(M)
         s = times / T
         share = {lead: np.clip(s / ds, 0.0, 1.0)}
+        if pred.is_stride:  # the second step hands the weight back
+            share[lead] = np.where(s < 1.0, share[lead], 1.0 - np.clip((s - 1.0) / ds, 0, 1))
         share[[x for x in SIDES if x != lead][0]] = 1.0 - share[lead]
         F = np.zeros((contact.n_controls, M))
         for side in SIDES:
-            ids = contact.side_indices(side)
+            ids = contact.group_indices(side)
             n_on = loaded[ids].sum(axis=0)
             for i in ids:
                 F[3 * i + 2] = np.where(loaded[i], share[side] * body_weight
@@ -242,3 +243,57 @@ def settle_toes(pred: WalkPrediction, q: np.ndarray, sides: list[str]) -> np.nda
             lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
         q[i] = np.where(low, 0.5 * (lo + hi), 0.0)
     return q
+
+
+def place_stairs(pred: WalkPrediction, provider) -> None:  # noqa: ANN001 - a GuessProvider
+    """Put a stair's nosings where the guess puts the feet: the leading foot, flat on the
+    ground (at 15 % of the step), in the middle of the first tread, the trailing foot in the
+    middle of the floor before it, the trailing foot's next heel strike on the second tread.
+    Other grounds are left as they are."""
+    from predyn.task.contact import Stairs
+
+    g = pred.contact.ground
+    if not isinstance(g, Stairs):
+        return
+    times = np.linspace(0.0, pred.step_time, 21)  # a grid the provider's schedule knows
+    x = pred.contact.positions_at(provider(times)["q"])  # (3, 21, P)
+    ids = pred.contact.group_indices(pred.config.leading)
+    centre = float(np.mean(x[0, 3, ids]))  # at 15 % of the step
+    pred.contact.ground = Stairs(g.rise, g.going, g.count, start=centre - g.going / 2,
+                                 level=g.level, edge=g.edge)
+
+
+def on_ground(pred: WalkPrediction, provider):  # noqa: ANN001, ANN201 - a GuessProvider
+    """The guess lifted onto the walk's ground: at every time, pelvis_tz moves by the mean
+    gap h(x_p, y_p) - z_p of the loaded points (on flat ground the guess as it is)."""
+    from predyn.task.contact import FlatGround
+
+    contact = pred.contact
+    names = pred.skeleton.dof_names
+    if isinstance(contact.ground, FlatGround) or "pelvis_tz" not in names:
+        return provider
+    tz = names.index("pelvis_tz")
+
+    def lifted(times: np.ndarray) -> dict[str, np.ndarray]:
+        times = np.asarray(times, dtype=float)
+        g = dict(provider(times))
+        q = np.array(g["q"], dtype=float)
+        loaded = contact.schedule.loaded_at_fractions(
+            [p.frame for p in contact.points], times / pred.horizon_time)  # (P, M)
+        x = contact.positions_at(q)  # (3, M, P)
+        gap = contact.ground.height(x[0], x[1]) - x[2]  # (M, P)
+        on = loaded.T.astype(float)
+        n = np.maximum(on.sum(axis=1), 1.0)
+        lift = np.where(on.sum(axis=1) > 0, (gap * on).sum(axis=1) / n, np.nan)
+        # times with no loaded point (none in a walk) take their neighbours' lift
+        ok = np.isfinite(lift)
+        lift = np.interp(times, times[ok], lift[ok]) if ok.any() else np.zeros_like(times)
+        q[tz] += lift
+        g["q"] = q
+        # the lift's rate enters the pelvis velocity: central differences of it
+        if times.size > 2:
+            g["v"] = np.array(g["v"], dtype=float)
+            g["v"][tz] += np.gradient(lift, times)
+        return g
+
+    return lifted

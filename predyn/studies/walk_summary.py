@@ -13,7 +13,6 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from predyn.skeleton import Skeleton, twin_name
 from predyn.solution import Solution
 from predyn.solution.units import column
 from predyn.studies.walk_guess import SIDES
@@ -88,15 +87,8 @@ def cycle_loaded(pred: WalkPrediction, n_points: int) -> np.ndarray:
     """(P, n_points) scheduled contact over the cycle: the step's, then its mirror's."""
     m = (n_points + 1) // 2
     step = pred.contact.loaded(m)
-    frames = [p.frame for p in pred.contact.points]
-    twin = step[[frames.index(twin_name(f)) for f in frames]]
+    twin = step[pred.contact.twin_indices()]
     return np.concatenate([step, twin[:, 1:]], axis=1)
-
-
-def revolute_dofs(sk: Skeleton) -> list[int]:
-    """Velocity indices of the rotational DOF (everything but prismatic joints)."""
-    translations = set(sk.translations)
-    return [i for i, name in enumerate(sk.dof_names) if name not in translations]
 
 
 def _max_slip(x: np.ndarray, loaded: np.ndarray) -> float:
@@ -132,7 +124,7 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: 
               cycle_wrench: dict[str, dict[str, np.ndarray]] | None = None) -> dict[str, object]:
     """Gait figures of the step and its cycle (see docs/walking.md for the definitions).
 
-    ``cycle_wrench``: the cycle's ``FootContact.foot_wrench`` when the caller has it already.
+    ``cycle_wrench``: the cycle's ``PointContact.group_wrench`` when the caller has it already.
     """
     sk, contact = pred.skeleton, pred.contact
     names = sk.dof_names
@@ -143,7 +135,7 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: 
     tf = np.linspace(0.0, cycle.final_time, FINE * n_int + 1)
     s = cycle.sample(tf)
     u = s[contact.name]
-    wf = contact.foot_wrench(s["q"], u)
+    wf = contact.group_wrench(s["q"], u)
     x = contact.positions_at(s["q"])
     xd = contact.velocities_at(s["q"], s["v"])
     lead_side = pred.config.leading
@@ -155,7 +147,7 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: 
     k = np.clip(np.searchsorted(cycle.t[::2], tf, side="right") - 1, 0, n_int - 1)
     loaded_pts = mask[:, 2 * k] & mask[:, 2 * k + 1] & mask[:, 2 * k + 2]  # (P, n)
     slip = np.hypot(xd[0], xd[1]).T  # (P, n)
-    revolute = revolute_dofs(sk)
+    revolute = sk.rotational_dofs
     # Friction: the pyramid |f_x|, |f_y| <= mu f_z is imposed at the collocation points, so
     # that is where its ratio is reported; between them the quadratic interpolants of f_x and
     # f_z can cross at a contact transition, so the fine grid's |f_t| / f_z is given apart.
@@ -164,7 +156,7 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: 
         ratio = np.where(uc[2::3] > 1.0, np.maximum(np.abs(uc[0::3]), np.abs(uc[1::3]))
                          / uc[2::3], 0.0)
         ratio_fine = np.where(u[2::3] > 1.0, np.hypot(u[0::3], u[1::3]) / u[2::3], 0.0)
-    wc = cycle_wrench if cycle_wrench is not None else contact.foot_wrench(
+    wc = cycle_wrench if cycle_wrench is not None else contact.group_wrench(
         cycle.q, cycle.controls[contact.name])
     summary: dict[str, object] = {
         "effort": effort(step, pred.problem.tau_limits),
@@ -180,7 +172,8 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: 
         "peak_vertical_grf_bw": _peaks(fz_lead, prominence=0.05),
         "vertical_grf_bw": peaks_and_valley(fz_lead, on[lead_side]),
         "symmetry_residual": pred.symmetry.residual(step.q, step.v),
-        "max_penetration_m": float(max(0.0, -float(np.min(x[2])))),
+        "max_penetration_m": float(max(0.0, -float(np.min(
+            x[2] - contact.ground.height(x[0], x[1]))))),
         "max_slip_speed_m_s": float(np.max(slip[loaded_pts])) if loaded_pts.any() else 0.0,
         "max_slip_m": _max_slip(x, loaded_pts),
         "max_friction_ratio": float(np.max(ratio)),
@@ -196,9 +189,10 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: 
         "leading_foot": lead_side,
         "subject": {"stature": pred.config.subject.stature, "mass": pred.config.subject.mass},
         "contact_frames": [p.frame for p in contact.points],
-        "schedule": {"foot_flat": contact.schedule.foot_flat,
-                     "heel_off": contact.schedule.heel_off,
-                     "toe_off": contact.schedule.toe_off},
+        "schedule": {"foot_flat": pred.gait_schedule.foot_flat,
+                     "heel_off": pred.gait_schedule.heel_off,
+                     "toe_off": pred.gait_schedule.toe_off},
+        "ground": contact.ground.describe(),
     }
     if pred.config.name:
         summary["name"] = pred.config.name
