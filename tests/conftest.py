@@ -44,3 +44,19 @@ def human55_model():
     import pinocchio as pin
 
     return pin.buildModelFromUrdf(str(MODELS / "human55.urdf"))
+
+
+def with_gravity(skeleton, gravity):  # noqa: ANN001, ANN201
+    """A copy of ``skeleton`` whose model has the gravity vector ``gravity`` (m/s^2).
+
+    Tests of quantities derived from g change g this way and check the quantity follows.
+    """
+    import numpy as np
+    import pinocchio as pin
+
+    from predyn.skeleton import Skeleton
+
+    model = pin.Model(skeleton.model)
+    model.gravity = pin.Motion(np.asarray(gravity, dtype=float), np.zeros(3))
+    return Skeleton(model=model, visual_model=skeleton.visual_model, path=skeleton.path,
+                    root=skeleton.root)

@@ -51,12 +51,13 @@ def test_equations_of_motion_hold_at_all_points_and_between_them(pendulum, true_
     problem = _pendulum_problem(pendulum, true_motion, 0.43)
     sol = Study(problem, HermiteSimpson(40), IpoptSolver(), log=None).solve()
     assert sol.summary["dynamics_residual"] < 1e-8
-    resid = 0.0267 * sol.a[0] + 0.5 * 9.81 * 0.2 * np.cos(sol.q[0]) - sol.tau[0]
+    g = pendulum.gravity_magnitude
+    resid = 0.0267 * sol.a[0] + 0.5 * g * 0.2 * np.cos(sol.q[0]) - sol.tau[0]
     assert np.max(np.abs(resid)) < 1e-8
     # Between the points the interpolated motion stays physical to the scheme's accuracy.
     t = np.linspace(0, 0.43, 1001)
     s = sol.sample(t)
-    fine = 0.0267 * s["a"][0] + 0.5 * 9.81 * 0.2 * np.cos(s["q"][0]) - s["tau"][0]
+    fine = 0.0267 * s["a"][0] + 0.5 * g * 0.2 * np.cos(s["q"][0]) - s["tau"][0]
     assert np.max(np.abs(fine)) < 1e-3 * np.max(np.abs(sol.tau))
 
 
@@ -102,6 +103,28 @@ def test_midpoint_smoothing_is_reported_apart_from_the_measure(pendulum, true_mo
     assert deviation(smooth) < deviation(plain)
     with pytest.raises(ValueError, match="midpoint_smoothing"):
         HermiteSimpson(20, midpoint_smoothing=-1.0)
+
+
+def test_unactuated_scale_floor_is_the_mass_matrix_entry_times_the_models_g(pendulum):
+    """An unactuated row the guess leaves almost unloaded is scaled by M_ii |g|, |g| the
+    problem's model's: with g doubled, the floor doubles."""
+    from predyn.transcription.hermite_simpson import _Builder
+
+    from .conftest import with_gravity
+
+    floors = []
+    for skeleton in (pendulum, with_gravity(pendulum, 2.0 * pendulum.gravity)):
+        problem = Problem(skeleton, Horizon.fixed(1.0), TorqueSquare(), actuated=np.array([], int))
+        hs = HermiteSimpson(6)
+        mesh = hs.mesh(problem)
+        t = mesh[0] + mesh[1]
+        # nearly hanging (cos q ~ 1e-4): the inverse-dynamics torque is far below M_ii |g|
+        guess = {"q": np.pi / 2 - 1e-4 + 0 * t[None], "v": 0 * t[None], "a": 0 * t[None],
+                 "tau": np.zeros((0, t.size))}
+        traj = _Builder(problem, 6, guess, mesh)
+        floors.append(float(HermiteSimpson._eom_scale(problem, traj)[0]))
+        assert floors[-1] == pytest.approx(0.0267 * skeleton.gravity_magnitude, rel=1e-9)
+    assert floors[1] == pytest.approx(2.0 * floors[0], rel=1e-12)
 
 
 def test_torque_scale_floor_and_control_quadrature(pendulum):

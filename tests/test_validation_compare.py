@@ -185,3 +185,34 @@ def test_folder_moved_without_its_model(tmp_path) -> None:
     row = _row(res, "step_width")
     assert row["available"] is False and "could not be loaded" in row["reason"]
     assert _row(res, "knee_swing_peak")["available"]
+    # forces need only the summary's weight; moments need the mass, W / |g|, and g the model
+    assert _row(res, "vgrf_first_peak")["available"]
+    assert res["body_mass_kg"] is None
+    assert "not readable" in _row(res, "knee_moment_peak")["reason"]
+
+
+def test_body_mass_is_the_weight_over_the_models_gravity(tmp_path, monkeypatch) -> None:
+    """The mass that normalizes the moments is body_weight_n / |g| with the model's g: with g
+    halved the mass doubles and the moments per kg halve; the forces (per weight) stay."""
+    import importlib
+
+    from tests.conftest import with_gravity
+
+    C = importlib.import_module("predyn.validation.compare")  # the package's compare: a function
+
+    folder = syn.write_synthetic_walk(tmp_path / "walk")
+    base = compare_folder(folder, write=False)
+    assert base["body_weight_n"] == syn.BW
+    assert base["body_mass_kg"] == pytest.approx(syn.MASS, rel=1e-12)
+    model_skeleton = C._skeleton
+
+    def half_g(cycle, folder_):
+        sk = model_skeleton(cycle, folder_)
+        return with_gravity(sk, 0.5 * sk.gravity)
+
+    monkeypatch.setattr(C, "_skeleton", half_g)
+    half = compare_folder(folder, write=False)
+    assert half["body_mass_kg"] == pytest.approx(2 * syn.MASS, rel=1e-12)
+    for name, ratio in (("knee_moment_peak", 0.5), ("vgrf_first_peak", 1.0)):
+        assert _row(half, name)["value"] == pytest.approx(ratio * _row(base, name)["value"],
+                                                          rel=1e-9)

@@ -25,7 +25,7 @@ def _cycle(tmp_path, **pelvis):
 @pytest.fixture(scope="module")
 def walk(tmp_path_factory):
     cycle, model, frames = _cycle(tmp_path_factory.mktemp("syn"))
-    return cycle, model, frames, F.walk_cycle(cycle, syn.MASS, OFFSET, model, frames)
+    return cycle, model, frames, F.walk_cycle(cycle, syn.BW, syn.MASS, OFFSET, model, frames)
 
 
 def _extremum(f, kind: str, lo: float, hi: float) -> tuple[float, float]:
@@ -117,7 +117,7 @@ def test_pelvis_signs_follow_the_lab(tmp_path) -> None:
     """Right limb: obliquity (ipsilateral up +) = -pelvis_list, rotation (ipsilateral
     forward +) = +pelvis_rotation; the planar check: no pelvis_ty, no lateral excursion."""
     cycle, model, frames = _cycle(tmp_path, pelvis_list=4.0, pelvis_rotation=6.0)
-    wc = F.walk_cycle(cycle, syn.MASS, OFFSET, model, frames)
+    wc = F.walk_cycle(cycle, syn.BW, syn.MASS, OFFSET, model, frames)
     assert wc.side == "right"
     expected = np.sin(2 * np.pi * (wc.pct / 100.0 + (wc.heel_strike_s - syn.HS) / syn.T2))
     np.testing.assert_allclose(wc.curves["pelvic_obliquity"], -4.0 * expected, atol=0.05)
@@ -137,7 +137,7 @@ def test_pelvis_signs_follow_the_lab(tmp_path) -> None:
 
 def test_no_model_says_so(tmp_path) -> None:
     cycle, _, frames = _cycle(tmp_path)
-    wc = F.walk_cycle(cycle, syn.MASS, OFFSET, None, frames)
+    wc = F.walk_cycle(cycle, syn.BW, syn.MASS, OFFSET, None, frames)
     assert "step_width" not in wc.scalars and "could not be loaded" in wc.missing["step_width"]
 
 
@@ -145,7 +145,7 @@ def test_no_heel_strike_is_an_input_error(tmp_path) -> None:
     cycle, model, frames = _cycle(tmp_path)
     cycle.extras["grf_left"] = np.zeros_like(cycle.extras["grf_left"])
     with pytest.raises(F.InputError, match="no heel strike of the left foot"):
-        F.walk_cycle(cycle, syn.MASS, OFFSET, model, frames)
+        F.walk_cycle(cycle, syn.BW, syn.MASS, OFFSET, model, frames)
 
 
 def test_small_functions() -> None:

@@ -265,8 +265,8 @@ def test_human_with_forces_and_centre_of_mass(page, human, tmp_path):
     gui_button(page, "pause")
     from predyn.skeleton import Skeleton
 
-    model = Skeleton.from_urdf(HUMAN55).model
-    weight = 9.81 * Skeleton.from_urdf(HUMAN55).total_mass
+    skeleton = Skeleton.from_urdf(HUMAN55)
+    model, weight = skeleton.model, skeleton.body_weight
     arrows = ["grf/left/shaft", "grf/right/shaft", "com/marker", "com/trail"]
     for clip_time, stance, swing in ((0.9, "right", "left"), (0.25, "left", "right")):
         gui_number(page, "time", clip_time)

@@ -44,7 +44,7 @@ def test_nlp_is_well_posed(tmp_path: Path) -> None:
     F = g0[pred.contact.name]
     loaded = pred.contact.loaded(9)
     assert np.all(F[np.repeat(~loaded, 3, axis=0)] == 0)
-    np.testing.assert_allclose(F[2::3].sum(axis=0), pred.skeleton.total_mass * 9.81)
+    np.testing.assert_allclose(F[2::3].sum(axis=0), pred.skeleton.body_weight)
     # the equality constraints have a Jacobian of full row rank at a generic point
     eq = np.flatnonzero(nlp.lbg == nlp.ubg)
     free = np.flatnonzero(nlp.lbx < nlp.ubx)
@@ -55,7 +55,7 @@ def test_nlp_is_well_posed(tmp_path: Path) -> None:
     assert sv[-1] > 1e-9 * sv[0]
     # the lateral force row, ~0 in the guess, is scaled by the body weight, not by 1 N
     ty = pred.skeleton.dof_names.index("pelvis_ty")
-    weight = pred.skeleton.total_mass * 9.81
+    weight = pred.skeleton.body_weight
     assert nlp.info["eom_scale_flat"][ty] == pytest.approx(weight, rel=1e-6)
 
 

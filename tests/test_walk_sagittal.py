@@ -51,7 +51,7 @@ def result(tmp_path_factory: pytest.TempPathFactory):
 def test_converges_with_exact_dynamics(result) -> None:
     pred, step, _, _ = result
     assert step.converged, step.status
-    weight = pred.skeleton.total_mass * 9.81
+    weight = pred.skeleton.body_weight
     assert step.summary["dynamics_residual"] < 1e-9 * 2 * weight  # N m
     assert step.summary["symmetry_residual"] < 1e-6
 

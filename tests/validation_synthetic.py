@@ -23,7 +23,8 @@ INTERVALS = 200  # collocation intervals of the cycle
 HS = 0.03  # right heel strike (s), on a node
 STANCE = 0.60  # fraction of the cycle
 MASS = 75.0
-BW = MASS * 9.81
+#: its weight (N) under the model's g, so that validation's mass W / |g| is MASS again
+BW = MASS * Skeleton.from_urdf(HUMAN55, visuals=False).gravity_magnitude
 
 
 def bump(p: np.ndarray, centre: float, kappa: float) -> np.ndarray:

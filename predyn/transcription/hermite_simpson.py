@@ -30,9 +30,6 @@ from predyn.transcription.base import NLP, GuessProvider, SymbolicTrajectory, Tr
 #: 3-point Gauss-Legendre rule on [0, 1]: (abscissa, weight).
 _GAUSS3 = ((0.5 - np.sqrt(15) / 10, 5 / 18), (0.5, 8 / 18), (0.5 + np.sqrt(15) / 10, 5 / 18))
 
-#: Acceleration of the floor of the unactuated EOM scales (m/s^2), see ``_eom_scale``.
-STANDARD_GRAVITY = 9.81
-
 
 def interpolate(t: np.ndarray, point_times: np.ndarray, x: np.ndarray,
                 xdot: np.ndarray) -> np.ndarray:
@@ -533,7 +530,7 @@ class HermiteSimpson(Transcription):
 
         An unactuated row that the guess leaves near zero (the lateral force of a planar
         guess for a 3-D body) is scaled by at least M_ii g, its diagonal mass-matrix entry
-        times the gravity acceleration (N for a translation: the body weight; N m for a
+        times |g| of the problem's model (N for a translation: the body weight; N m for a
         rotation): otherwise that row would be measured in newtons while the others are in
         body weights, and IPOPT would see a thousand times the weight on it.
         """
@@ -551,6 +548,6 @@ class HermiteSimpson(Transcription):
             unit = np.eye(traj.nv)[:, unact]
             dyn = problem.dynamics.map(n)
             M_cols = np.asarray(dyn(q0, zero, unit)) - np.asarray(dyn(q0, zero, zero))
-            floor = np.abs(M_cols[unact, np.arange(n)]) * STANDARD_GRAVITY
+            floor = np.abs(M_cols[unact, np.arange(n)]) * problem.skeleton.gravity_magnitude
             scale[unact] = np.maximum(np.where(mag > 1e-6, mag, 1.0), floor)
         return scale

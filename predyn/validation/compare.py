@@ -26,7 +26,6 @@ from predyn.errors import InputError
 from predyn.solution import SUMMARY_FILE, Solution
 from predyn.solution.cycle import CYCLE_DIR
 from predyn.validation.features import (
-    GRAVITY,
     WalkCycle,
     correlation,
     extremum,
@@ -309,17 +308,37 @@ def jsonable(obj: object) -> object:
 
 
 # -- a result folder ------------------------------------------------------------------------
-def _model(cycle: Solution, folder: Path):  # noqa: ANN202
-    """The walk's pin.Model, or None when its URDF is gone (the folder was moved)."""
+def _skeleton(cycle: Solution, folder: Path):  # noqa: ANN202
+    """The walk's Skeleton, or None when its URDF is gone (the folder was moved)."""
     from predyn.skeleton import Skeleton
 
     for path in (cycle.model_path, folder / Path(cycle.model_path or "").name):
         if path and Path(path).is_file():
             try:
-                return Skeleton.from_urdf(path, root=cycle.root, visuals=False).model
+                return Skeleton.from_urdf(path, root=cycle.root, visuals=False)
             except InputError:
                 return None
     return None
+
+
+def weight_and_mass(summary: dict[str, object], skeleton, summary_path: Path,  # noqa: ANN001
+                    ) -> tuple[float, float | None]:
+    """The subject's body weight (N) and mass (kg) of a walk folder.
+
+    The weight is the summary's ``body_weight_n`` (the subject without carried loads), else
+    the model's m |g|; the mass is that weight over the model's |g| (Pinocchio's, the g the
+    walk was solved with), None when the model is not readable (nothing else holds g).
+    """
+    if "body_weight_n" in summary:
+        weight = float(summary["body_weight_n"])
+    elif skeleton is not None:
+        weight = skeleton.body_weight
+    else:
+        raise InputError("expected body_weight_n (the model is not readable)",
+                         file=str(summary_path), key="body_weight_n")
+    if skeleton is None or skeleton.gravity_magnitude <= 0.0:
+        return weight, None
+    return weight, weight / skeleton.gravity_magnitude
 
 
 def compare_folder(folder: str | Path, norms: Norms | None = None, write: bool = True,
@@ -341,18 +360,14 @@ def compare_folder(folder: str | Path, norms: Norms | None = None, write: bool =
     except (OSError, json.JSONDecodeError) as exc:
         raise InputError(f"cannot read: {exc}", file=str(summary_path)) from None
     cycle = Solution.load(folder / CYCLE_DIR)
-    model = _model(cycle, folder)
-    if "body_weight_n" in summary:
-        mass = float(summary["body_weight_n"]) / GRAVITY
-    elif model is not None:
-        mass = float(sum(i.mass for i in model.inertias))
-    else:
-        raise InputError("expected body_weight_n (the model is not readable)",
-                         file=str(summary_path), key="body_weight_n")
-    wc = walk_cycle(cycle, mass, norms.pelvis_offset_deg, model,
+    skeleton = _skeleton(cycle, folder)
+    weight, mass = weight_and_mass(summary, skeleton, summary_path)
+    wc = walk_cycle(cycle, weight, mass, norms.pelvis_offset_deg,
+                    None if skeleton is None else skeleton.model,
                     list(summary.get("contact_frames", [])))
     result = {"folder": str(folder), "name": summary.get("name"),
-              "converged": summary.get("converged"), "body_mass_kg": mass, **compare(wc, norms)}
+              "converged": summary.get("converged"), "body_weight_n": weight,
+              "body_mass_kg": mass, **compare(wc, norms)}
     if write:
         text = json.dumps(jsonable(result), indent=1, allow_nan=False)
         if figure:

@@ -6,7 +6,8 @@ conventions of the normative data (:mod:`predyn.validation.norms`), plus the fig
 the model (centre of mass, foot points).
 
 Gait events come from the forces, not from the contact schedule: a foot is on the ground
-while its vertical force exceeds :data:`THRESHOLD_BW` body weights; heel strike is the
+while its vertical force exceeds :data:`~predyn.grf.CONTACT_THRESHOLD_BW` body weights (the
+walk summary's threshold); heel strike is the
 crossing upward, toe off the crossing downward. The limb analysed is the one whose heel
 strike is nearest the cycle's start (the leading foot of a predyn walk).
 
@@ -25,7 +26,8 @@ forward, y left, z up):
   :math:`-` rotation for the left limb and :math:`+` for the right.
 - joint torques are internal moments with the DOF's sign (flexor / dorsiflexor +); the lab's
   extensor / plantarflexor moments are :math:`-\tau / m` (N m/kg), m the subject's mass.
-- ground reaction forces (N, world) divided by body weight: vertical = f_z, fore-aft = f_x.
+- ground reaction forces (N, world) divided by the body weight W = m |g| (N, g the model's):
+  vertical = f_z, fore-aft = f_x.
 """
 
 from __future__ import annotations
@@ -36,11 +38,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from predyn.errors import InputError
+from predyn.grf import CONTACT_THRESHOLD_BW, force_peaks
 from predyn.solution import Solution
 from predyn.transcription.hermite_simpson import interpolate_quadratic
 
-#: Vertical force (body weights) above which a foot is on the ground (gait events).
-THRESHOLD_BW = 0.02
 #: Prominence (body weights) a vertical-force maximum needs to count as a peak.
 PEAK_PROMINENCE_BW = 0.02
 #: Samples of the cycle used to find events and to build the curves.
@@ -48,7 +49,6 @@ SAMPLES = 2000
 #: Percent grid of the curves (0, 0.25, ..., 100).
 PCT = np.linspace(0.0, 100.0, 401)
 SIDES = ("left", "right")
-GRAVITY = 9.81
 
 #: Curve -> (model DOF name without side, sign for the left limb, sign for the right limb,
 #: whether the DOF is per side). Angles in degrees, lab conventions (module docstring).
@@ -64,6 +64,8 @@ ANGLE_DOFS: dict[str, tuple[str, float, float, bool]] = {
     "shoulder_abduction": ("shoulder_abduction", 1.0, 1.0, True),
     "elbow_flexion": ("elbow_flexion", 1.0, 1.0, True),
 }
+#: Why the moments are missing when the body mass is unknown (no model gives |g|).
+NO_MASS = "no body mass: the model (URDF), whose g turns weight into mass, is not readable"
 #: Curves that get the pelvis-frame offset.
 OFFSET_CURVES = ("hip_flexion", "pelvic_tilt")
 #: Moment curve -> (model DOF without side); lab moment = -tau / mass.
@@ -99,16 +101,17 @@ class WalkCycle:
 def foot_events(t: np.ndarray, fz_bw: np.ndarray) -> tuple[list[float], list[float]]:
     r"""Heel strikes and toe offs (s) of one foot on a uniform periodic grid ``t`` of [0, T).
 
-    Where :math:`f_z / BW` crosses :data:`THRESHOLD_BW` upward (heel strike) or downward (toe
-    off), refined by linear interpolation between the two samples around the crossing.
+    Where :math:`f_z / BW` crosses :data:`~predyn.grf.CONTACT_THRESHOLD_BW` upward (heel
+    strike) or downward (toe off), refined by linear interpolation between the two samples
+    around the crossing.
     """
-    on = fz_bw > THRESHOLD_BW
+    on = fz_bw > CONTACT_THRESHOLD_BW
     dt = t[1] - t[0]
     period = t[-1] + dt
     out: tuple[list[float], list[float]] = ([], [])
     for i in np.flatnonzero(on != np.roll(on, 1)):
         a, b = fz_bw[i - 1], fz_bw[i]
-        frac = (THRESHOLD_BW - a) / (b - a) if b != a else 0.0
+        frac = (CONTACT_THRESHOLD_BW - a) / (b - a) if b != a else 0.0
         out[0 if on[i] else 1].append(float((t[i] - dt + frac * dt) % period))
     return out
 
@@ -121,16 +124,18 @@ def _choose_strike(strikes: list[float], offs: list[float], period: float) -> fl
     return max(strikes, key=stance)
 
 
-def walk_cycle(cycle: Solution, body_mass: float, pelvis_offset_deg: float,
-               model=None, contact_frames: list[str] | None = None) -> WalkCycle:  # noqa: ANN001
+def walk_cycle(cycle: Solution, body_weight: float, body_mass: float | None,
+               pelvis_offset_deg: float, model=None,  # noqa: ANN001
+               contact_frames: list[str] | None = None) -> WalkCycle:
     """The gait cycle ``cycle`` seen from the limb that strikes first (module docstring).
 
-    ``body_mass`` (kg) normalizes forces (BW = m g) and moments; ``model`` (``pin.Model``,
-    optional) and ``contact_frames`` (the walk's foot points, names ``<side>_...``) give the
-    centre of mass excursions, the step width and the swing-to-stance foot distance.
+    ``body_weight`` (N) normalizes the forces, ``body_mass`` (kg, W / |g|) the moments (None:
+    the moments are missing); ``model`` (``pin.Model``, optional) and ``contact_frames`` (the
+    walk's foot points, names ``<side>_...``) give the centre of mass excursions, the step
+    width and the swing-to-stance foot distance.
     """
     T2 = cycle.final_time
-    BW = body_mass * GRAVITY
+    BW = body_weight
     for side in SIDES:
         if f"grf_{side}" not in cycle.extras:
             raise InputError(f"expected ground reaction forces 'grf_{side}' in the cycle "
@@ -141,13 +146,13 @@ def walk_cycle(cycle: Solution, body_mass: float, pelvis_offset_deg: float,
     for s in SIDES:
         if not events[s][0]:
             raise InputError(f"no heel strike of the {s} foot found: its vertical force never "
-                             f"crosses {THRESHOLD_BW} BW", key="cycle")
+                             f"crosses {CONTACT_THRESHOLD_BW} BW", key="cycle")
     strike = {s: _choose_strike(*events[s], T2) for s in SIDES}
     side = min(SIDES, key=lambda s: min(strike[s], T2 - strike[s]))
     other = SIDES[1 - SIDES.index(side)]
     hs = strike[side]
     to = min(((x - hs) % T2 for x in events[side][1]), default=T2)
-    on = {s: fz[s] > THRESHOLD_BW for s in SIDES}
+    on = {s: fz[s] > CONTACT_THRESHOLD_BW for s in SIDES}
 
     times = (hs + PCT / 100.0 * T2) % T2
     smp = cycle.sample(times)
@@ -163,6 +168,9 @@ def walk_cycle(cycle: Solution, body_mass: float, pelvis_offset_deg: float,
         curves[name] = y + (pelvis_offset_deg if name in OFFSET_CURVES else 0.0)
     for name, dof in MOMENT_DOFS.items():
         full = f"{side}_{dof}"
+        if body_mass is None:
+            missing[name] = NO_MASS
+            continue
         if full not in cycle.tau_names:
             missing[name] = f"the model has no actuated DOF {full!r}"
             continue
@@ -172,7 +180,9 @@ def walk_cycle(cycle: Solution, body_mass: float, pelvis_offset_deg: float,
 
     scalars: dict[str, float] = {}
     knee = f"{side}_knee_flexion"
-    if knee in cycle.tau_names:
+    if body_mass is None:
+        missing["knee_moment_zigzag"] = NO_MASS
+    elif knee in cycle.tau_names:
         # the node-to-node alternation is a property of the NLP's values: measured on the
         # collocation points themselves, not on an interpolant
         scalars["knee_moment_zigzag"] = zigzag(-cycle.tau[cycle.tau_names.index(knee)]
@@ -227,7 +237,7 @@ def _model_figures(res: WalkCycle, cycle: Solution, model, frames: list[str],  #
           for s in SIDES}
     pts = {s: points(s, q) for s in SIDES}
     d = np.linalg.norm(pts["left"][:, :, :, None] - pts["right"][:, :, None, :], axis=0)
-    single = (fz["left"] > THRESHOLD_BW) != (fz["right"] > THRESHOLD_BW)
+    single = (fz["left"] > CONTACT_THRESHOLD_BW) != (fz["right"] > CONTACT_THRESHOLD_BW)
     if single.any():
         res.scalars["min_foot_distance"] = float(d.reshape(d.shape[0], -1)[single].min())
     else:
@@ -262,7 +272,7 @@ def peak_abs(pct: np.ndarray, y: np.ndarray) -> tuple[float, float]:
 def stance_end(pct: np.ndarray, vgrf: np.ndarray) -> float:
     """Toe off (%) of a vertical-force curve: where it first falls below the threshold
     after 10 % of the cycle (the heel-strike sample itself may lie below it)."""
-    after = np.flatnonzero((pct > 10.0) & (vgrf < THRESHOLD_BW))
+    after = np.flatnonzero((pct > 10.0) & (vgrf < CONTACT_THRESHOLD_BW))
     return float(pct[after[0]]) if after.size else 100.0
 
 
@@ -283,11 +293,8 @@ def vgrf_shape(pct: np.ndarray, vgrf: np.ndarray) -> dict[str, tuple[float, floa
 def local_maxima(pct: np.ndarray, vgrf: np.ndarray) -> int:
     """Number of maxima of the vertical force during stance with a prominence of at least
     :data:`PEAK_PROMINENCE_BW` (a measured curve has two)."""
-    from scipy.signal import find_peaks
-
     p, v = window(pct, vgrf, 0.0, stance_end(pct, vgrf))
-    idx, _ = find_peaks(np.concatenate([[0.0], v, [0.0]]), prominence=PEAK_PROMINENCE_BW)
-    return int(idx.size)
+    return int(force_peaks(v, PEAK_PROMINENCE_BW).size)
 
 
 def zigzag(y: np.ndarray) -> float:

@@ -15,8 +15,6 @@ import pinocchio as pin
 from predyn.skeleton import Skeleton
 from predyn.solution import Solution
 
-GRAVITY = 9.81
-
 
 def demo_solution(model_path: str | Path, *, root: str = "fixed", duration: float = 1.0,
                   intervals: int = 40, amplitude: float = 0.3, advance: float = 0.6,
@@ -45,7 +43,7 @@ def demo_solution(model_path: str | Path, *, root: str = "fixed", duration: floa
     q = np.column_stack([pin.integrate(model, q0, dq[:, k]) for k in range(t.size)])
     q = _lift(model, q)
     actuated = [n for i, n in enumerate(sk.dof_names) if i >= _root_dofs(model)]
-    extras = _fake_contacts(model, q, t, sk.total_mass * GRAVITY) if forces else {}
+    extras = _fake_contacts(model, q, t, sk.body_weight) if forces else {}
     return Solution(t=t, q=q, v=v, a=a, tau=np.zeros((len(actuated), t.size)),
                     dof_names=list(sk.dof_names), tau_names=actuated, extras=extras,
                     translations=sk.translations,

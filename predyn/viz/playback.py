@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+import pinocchio as pin
 
 from predyn.errors import InputError
 from predyn.skeleton import Skeleton
@@ -39,7 +40,6 @@ if TYPE_CHECKING:
     from predyn.solution import Solution
 
 ROOT = "/meshcat/predyn"
-GRAVITY = 9.81
 COM_COLOR = 0x20a040
 #: Camera direction from the centre of the motion (world frame: x forward, y left, z up):
 #: from the right side, a little in front and above.
@@ -86,7 +86,7 @@ class Playback:
         for name in scene.names:
             clip.set_poses(f"{ROOT}/skeleton/{name}", placements.positions[name],
                            placements.quaternions[name])
-        weight = max(skeleton.total_mass, 1e-9) * GRAVITY
+        weight = _arrow_weight(skeleton)
         for side, (grf, cop) in frames.forces.items():
             track = arrow_track(grf, cop, weight, style)
             base = f"{ROOT}/grf/{side}"
@@ -137,7 +137,7 @@ class Playback:
         vis.set_animation(self.clip.animation, play=play, repetitions=repetitions)
 
     def _load_arrows(self, vis: meshcat.Visualizer) -> None:
-        weight = max(self.skeleton.total_mass, 1e-9) * GRAVITY
+        weight = _arrow_weight(self.skeleton)
         for side, (grf, cop) in self.frames.forces.items():
             shaft, head = arrow_parts(COLORS.get(side, OTHER_COLOR), self.arrow_style)
             track = arrow_track(grf[:, :1], cop[:, :1], weight, self.arrow_style)
@@ -168,13 +168,16 @@ def _bounds(placements: Placements, radii: list[float]) -> tuple[np.ndarray, np.
     return lo, hi
 
 
+def _arrow_weight(skeleton: Skeleton) -> float:
+    """The body weight (N) the force arrows are measured in: the model's m |g| (kept above
+    zero, so that a massless or weightless model still draws finite arrows)."""
+    return max(skeleton.body_weight, 1e-9)
+
+
 def _matrix(position: np.ndarray, quaternion: np.ndarray,
             scale: np.ndarray | None = None) -> np.ndarray:
-    """4x4 transform from a position, a quaternion [x, y, z, w] and a per-axis scale."""
-    x, y, z, w = (float(c) for c in quaternion)
-    rot = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                    [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                    [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    """4x4 transform from a position, a unit quaternion [x, y, z, w] and a per-axis scale."""
+    rot = pin.Quaternion(np.asarray(quaternion, dtype=float)).toRotationMatrix()
     m = np.eye(4)
     m[:3, :3] = rot * (np.ones(3) if scale is None else np.asarray(scale))[None, :]
     m[:3, 3] = position
