@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 
 from predyn.config import load_config
 from predyn.config.loader import MAX_CONFIG_BYTES
-from predyn.errors import ConfigError
+from predyn.errors import ConfigError, InputError
 from tests.conftest import CONFIGS, MODELS
 
 SHIPPED = sorted(CONFIGS.rglob("*.yaml"))
@@ -181,6 +181,27 @@ def test_walk_values_the_schema_refuses(tmp_path, old, new, key, expected):
     path.write_text(text.replace(old, new))
     err = _error(path)
     assert err.key == key and expected in str(err)
+
+
+@pytest.mark.parametrize("key,value", [("stature", 1.75), ("mass", 75.0)])
+def test_subject_ranges_are_the_model_generators(tmp_path, key, value):
+    """The schema accepts the generator's bounds and refuses just past them, naming the key:
+    a range re-typed in the schema (and then changed in one place) makes this fail."""
+    from predyn.skeleton.anthropometry import MASS_RANGE, STATURE_RANGE, check_subject
+
+    lo, hi = STATURE_RANGE if key == "stature" else MASS_RANGE
+    text = (CONFIGS / "walk_sagittal.yaml").read_text()
+    assert f"{key}: {value}" in text
+    for bound, inside in ((lo, True), (hi, True), (lo * (1 - 1e-9), False),
+                          (hi * (1 + 1e-9), False)):
+        path = tmp_path / "walk.yaml"
+        path.write_text(text.replace(f"{key}: {value}", f"{key}: {bound!r}"))
+        if inside:
+            assert getattr(load_config(path).subject, key) == bound
+            continue
+        assert _error(path).key == f"subject.{key}"
+        with pytest.raises(InputError, match="implausible"):
+            check_subject(**{"stature": 1.75, "mass": 75.0, key: bound})
 
 
 def test_exponents_without_a_dot_are_numbers(tmp_path):

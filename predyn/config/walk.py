@@ -23,6 +23,7 @@ from predyn.config.trajectory import (
     Strict,
     Weight,
 )
+from predyn.skeleton.anthropometry import MASS_RANGE, STATURE_RANGE
 
 #: Plausible walking (beyond ~2.5 m/s people run; below 0.3 m/s they shuffle).
 SPEED_RANGE = (0.3, 2.5)  # m/s
@@ -39,8 +40,10 @@ class GeneratedModel(Strict):
 
 
 class SubjectConfig(Strict):
-    stature: Annotated[Real, Field(ge=1.0, le=2.5)] = 1.75  # m
-    mass: Annotated[Real, Field(ge=20.0, le=250.0)] = 75.0  # kg
+    """The subject: the ranges are those of the model generator (``anthropometry``)."""
+
+    stature: Annotated[Real, Field(ge=STATURE_RANGE[0], le=STATURE_RANGE[1])] = 1.75  # m
+    mass: Annotated[Real, Field(ge=MASS_RANGE[0], le=MASS_RANGE[1])] = 75.0  # kg
 
 
 class ScheduleConfig(Strict):

@@ -135,7 +135,7 @@ def osim_text(skeleton: Skeleton, markers: list[Marker], name: str | None = None
     _sub(m, "credits", "written by predyn from a Pinocchio model")
     _sub(m, "length_units", "meters")
     _sub(m, "force_units", "N")
-    _sub(m, "gravity", _vec(R_OPENSIM_WORLD @ np.asarray(skeleton.model.gravity.linear)))
+    _sub(m, "gravity", _vec(R_OPENSIM_WORLD @ skeleton.gravity))
     bodyset = _sub(_sub(m, "BodySet", name="bodyset"), "objects")
     geoms = skeleton.visual_model.geometryObjects if skeleton.visual_model else []
     for seg in segs:

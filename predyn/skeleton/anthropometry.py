@@ -31,7 +31,15 @@ from predyn.errors import InputError
 REFERENCE_STATURE = 1.741  # m
 REFERENCE_MASS = 73.0  # kg
 
-# Plausible ranges of the subject (adults); outside them the regressions are meaningless.
+#: Accepted stature (m) and body mass (kg) of a subject: the one definition, read by
+#: :func:`check_subject` (model generation) and by the walk config's ``subject`` schema.
+#: de Leva's parameters come from Zatsiorsky-Seluyanov's young adults (males 1.741 m, 73.0 kg;
+#: females 1.735 m, 61.9 kg; de Leva 1996), and scaling them geometrically is an
+#: extrapolation for anyone else. The bounds are not a sample's spread but plausibility limits
+#: that keep every adult: national mean adult statures lie within 1.5-1.8 m (NCD Risk Factor
+#: Collaboration 2016, "A century of trends in adult human height", eLife 5:e13410), so
+#: 1.0-2.5 m leaves room for the extremes of stature and 20-250 kg for those of body mass;
+#: outside them a typo (a stature in cm, a mass in lb) is far more likely than a subject.
 STATURE_RANGE = (1.0, 2.5)  # m
 MASS_RANGE = (20.0, 250.0)  # kg
 
