@@ -13,7 +13,8 @@ a clip is loaded, so the slider scrubs at once, and adds a "predyn" folder to th
   heel strike of the leading foot).
 
 The pelvis is the skeleton's visual whose name starts with ``pelvis`` (the first one
-otherwise). ``window.predynControls`` exposes the state for tests.
+otherwise), looked up once when the skeleton arrives and kept while it stays in the scene.
+``window.predynControls`` exposes the state for tests.
 """
 
 from __future__ import annotations
@@ -36,7 +37,14 @@ CONTROLS_JS = r"""
     viewer.set_dirty();
   };
   const p = new MeshCat.THREE.Vector3();
-  function pelvis() {
+  // The pelvis node is searched for once, when the skeleton has arrived (after this script
+  // runs), not every frame; again only when it has left the scene (a new scene replaced it).
+  let pelvisNode = null;
+  function inScene(obj) {
+    while (obj && obj !== viewer.scene) obj = obj.parent;
+    return obj === viewer.scene;
+  }
+  function findPelvis() {
     const root = viewer.scene_tree.children["meshcat"];
     const predyn = root && root.children["predyn"];
     const skeleton = predyn && predyn.children["skeleton"];
@@ -44,6 +52,10 @@ CONTROLS_JS = r"""
     const names = Object.keys(skeleton.children);
     const name = names.find((n) => n.startsWith("pelvis")) || names[0];
     return name ? skeleton.children[name].object : null;
+  }
+  function pelvis() {
+    if (!pelvisNode || !inScene(pelvisNode)) pelvisNode = findPelvis();
+    return pelvisNode;
   }
   function tick() {
     if (anim.duration > 0 && anim.actions.length) {
