@@ -114,6 +114,8 @@ def test_torques_and_grf_equal_predyns(walk) -> None:
 
 
 def test_trc_markers_are_the_model_frames_in_mm_y_up(walk) -> None:
+    """Checked against Pinocchio's frame placements and OpenSim's axes written out here, not
+    against the writer's own marker_positions/to_opensim (a bug there would pass both)."""
     _, exp, cycle, sk = walk
     lines = (exp / "markers.trc").read_text().splitlines()
     assert lines[2].split("\t")[4] == "mm"
@@ -122,9 +124,46 @@ def test_trc_markers_are_the_model_frames_in_mm_y_up(walk) -> None:
     assert names == [m.name for m in markers]
     assert {"left_heel", "left_met1", "left_knee_jc", "right_hip_jc"} <= set(names)
     rows = np.array([[float(x) for x in line.split("\t")] for line in lines[6:]])
-    expected = to_opensim(marker_positions(sk, markers, cycle.q)) * 1000.0  # (3, M, K)
-    got = rows[::REFINE, 2:].reshape(cycle.t.size, len(names), 3).transpose(2, 0, 1)
-    np.testing.assert_allclose(got, expected, atol=1e-5)
+    got = rows[::REFINE, 2:].reshape(cycle.t.size, len(names), 3)  # (M, K, 3) mm, y up
+    # a landmark is its frame; a joint centre the origin of the segment the joint carries
+    frame_of = {m.name: m.name for m in markers if not m.name.endswith(("_jc", "_origin"))}
+    frame_of.update({"left_knee_jc": "left_shank", "right_hip_jc": "right_thigh"})
+    model, data = sk.model, sk.model.createData()
+    for j in range(cycle.t.size):
+        pin.framesForwardKinematics(model, data, cycle.q[:, j])
+        for k, name in enumerate(names):
+            if name not in frame_of:
+                continue
+            x, y, z = data.oMf[model.getFrameId(frame_of[name])].translation
+            # OpenSim: x forward, y up, z to the right (= -y left of predyn's world)
+            np.testing.assert_allclose(got[j, k], [1e3 * x, 1e3 * z, -1e3 * y], atol=1e-5)
+    # the heel touches the ground (y = 0 in OpenSim) during stance, never goes below it
+    heel = got[:, names.index("left_heel"), 1]
+    assert heel.min() == pytest.approx(0.0, abs=1.0) and heel.max() > 20.0  # mm
+
+
+def test_contact_points_are_evaluated_once_for_mot_and_c3d(tmp_path: Path, walk,
+                                                           monkeypatch) -> None:
+    """grf.mot (per segment) and motion.c3d (per foot) reduce the same point forces: their
+    kinematics is evaluated once, and the two reductions agree on the total force."""
+    import predyn.export.folder as folder_module
+
+    calls = []
+    real = folder_module.contact_forces
+
+    def counted(*args, **kwargs):
+        calls.append(1)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(folder_module, "contact_forces", counted)
+    formats = ["mot"] + (["c3d"] if HAS_EZC3D else [])
+    written = export(walk[0], formats, tmp_path / "x")
+    assert len(calls) == 1
+    assert tmp_path / "x" / "grf.mot" in written
+    vy = sum(_column(tmp_path / "x" / "grf.mot", f"{side}_foot_force_vy")
+             for side in ("left", "right"))
+    np.testing.assert_allclose(vy[::REFINE], sum(walk[2].extras[f"grf_{side}"][2]
+                                                 for side in ("left", "right")), atol=1e-6)
 
 
 @needs_ezc3d

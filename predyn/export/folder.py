@@ -8,14 +8,14 @@ from pathlib import Path
 from predyn.errors import InputError
 from predyn.export import FORMATS
 from predyn.export.c3d import write_c3d
-from predyn.export.loads import segment_loads, write_loads
+from predyn.export.loads import contact_forces, segment_loads, write_loads
 from predyn.export.markers import frame_markers, marker_positions, virtual_markers
 from predyn.export.motion import write_coordinates, write_torques
 from predyn.export.osim import write_osim
 from predyn.export.sampling import even_samples
 from predyn.export.trc import write_trc
 from predyn.skeleton import Skeleton
-from predyn.solution import Solution
+from predyn.solution import Solution, read_summary
 from predyn.solution.cycle import cycle_folder
 
 #: name of a Solution control holding 3-D point forces (N, world) at ``contact_frames``.
@@ -52,10 +52,15 @@ def export(folder: str | Path, formats: list[str], out: str | Path | None = None
                          file=str(folder / "solution.npz"), key="model_path")
     skeleton = Skeleton.from_urdf(solution.model_path)
     out = Path(out) if out is not None else folder / "export"
-    frames = solution.summary.get("contact_frames") or \
-        Solution.load(folder).summary.get("contact_frames", [])
-    has_contact = CONTACT_CONTROL in solution.controls and frames
     samples = even_samples(solution, refine)
+    points = None  # the contact points' forces and positions, evaluated once for all formats
+    if CONTACT_CONTROL in solution.controls and ("mot" in chosen or "c3d" in chosen):
+        # the cycle's summary may lack the foot points: the walk's own summary.json has them
+        frames = solution.summary.get("contact_frames") or \
+            read_summary(folder).get("contact_frames", [])
+        if frames:
+            points = contact_forces(skeleton, frame_markers(skeleton, frames),
+                                    samples.controls[CONTACT_CONTROL], samples.q)
     markers = virtual_markers(skeleton)
     written: list[Path] = []
     if "osim" in chosen:
@@ -69,21 +74,16 @@ def export(folder: str | Path, formats: list[str], out: str | Path | None = None
             written.append(write_torques(out / "active_torques.sto", samples,
                                          solution.dof_names, skeleton.translations,
                                          active=True))
-        if has_contact:
-            loads = segment_loads(skeleton, frame_markers(skeleton, frames),
-                                  samples.controls[CONTACT_CONTROL], samples.q)
+        if points is not None:
             written += write_loads(out / "grf.mot", out / "external_loads.xml", samples.t,
-                                   loads)
+                                   segment_loads(points))
     labels = [m.name for m in markers]
     if "trc" in chosen or "c3d" in chosen:
         positions = marker_positions(skeleton, markers, samples.q)
     if "trc" in chosen:
         written.append(write_trc(out / "markers.trc", samples.t, labels, positions))
     if "c3d" in chosen:
-        feet = []
-        if has_contact:
-            feet = segment_loads(skeleton, frame_markers(skeleton, frames),
-                                 samples.controls[CONTACT_CONTROL], samples.q,
-                                 group=lambda c: c.frame.split("_", 1)[0] + "_foot")
+        feet = [] if points is None else segment_loads(
+            points, group=lambda c: c.frame.split("_", 1)[0] + "_foot")
         written.append(write_c3d(out / "motion.c3d", samples.t, labels, positions, feet))
     return written

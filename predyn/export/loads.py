@@ -40,17 +40,34 @@ class SegmentLoad:
     torque: np.ndarray
 
 
-def segment_loads(skeleton: Skeleton, contacts: list[Marker], forces: np.ndarray,
-                  q: np.ndarray, group: Callable[[Marker], str] | None = None
+@dataclass
+class ContactForces:
+    """Point forces with their points, (3, M, P) each (N and m, world): the one evaluation
+    of the contact points' kinematics that every reduction (per segment, per foot) shares."""
+
+    contacts: list[Marker]
+    position: np.ndarray
+    force: np.ndarray
+
+
+def contact_forces(skeleton: Skeleton, contacts: list[Marker], forces: np.ndarray,
+                   q: np.ndarray) -> ContactForces:
+    """Point forces ``forces`` (3 P, M; N, world, in ``contacts`` order) at the contact points'
+    positions along the motion ``q`` (nq, M)."""
+    x = marker_positions(skeleton, contacts, q)  # (3, M, P)
+    f = np.asarray(forces).reshape(len(contacts), 3, -1).transpose(1, 2, 0)
+    return ContactForces(list(contacts), x, f)
+
+
+def segment_loads(points: ContactForces, group: Callable[[Marker], str] | None = None
                   ) -> list[SegmentLoad]:
-    """Reduce point forces ``forces`` (3 P, M; N, world, in ``contacts`` order) per segment.
+    """Reduce the point forces to one wrench per group of points (module docstring).
 
     ``group(contact)`` names the wrench a point belongs to (default: its body); the C3D
     groups by foot instead, one virtual force plate per foot.
     """
     group = group or (lambda c: c.body)
-    x = marker_positions(skeleton, contacts, q)  # (3, M, P)
-    f = np.asarray(forces).reshape(len(contacts), 3, -1).transpose(1, 2, 0)
+    contacts, x, f = points.contacts, points.position, points.force
     out = []
     for body in dict.fromkeys(group(c) for c in contacts):
         idx = [k for k, c in enumerate(contacts) if group(c) == body]

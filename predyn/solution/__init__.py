@@ -1,5 +1,5 @@
 """Predicted motions as data: arrays, metadata, files."""
 
-from predyn.solution.solution import SOLUTION_FILE, SUMMARY_FILE, Solution
+from predyn.solution.solution import SOLUTION_FILE, SUMMARY_FILE, Solution, read_summary
 
-__all__ = ["SOLUTION_FILE", "SUMMARY_FILE", "Solution"]
+__all__ = ["SOLUTION_FILE", "SUMMARY_FILE", "Solution", "read_summary"]

@@ -32,6 +32,22 @@ TRAJECTORIES_FILE = "trajectories.csv"
 PASSIVE_EXTRA = "tau_passive"
 
 
+def read_summary(folder: str | Path) -> dict[str, object]:
+    """``folder/summary.json`` as a dict, without loading the arrays of ``solution.npz``.
+
+    A missing, unreadable or malformed file is an :class:`InputError` naming it.
+    """
+    path = Path(folder) / SUMMARY_FILE
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise InputError(f"cannot read: {getattr(exc, 'strerror', None) or exc}",
+                         file=str(path)) from None
+    if not isinstance(data, dict):
+        raise InputError(f"expected a JSON object, got {type(data).__name__}", file=str(path))
+    return data
+
+
 @dataclass
 class Solution:
     """Trajectories at the 2N+1 collocation points of [0, T] (SI units, radians).

@@ -23,7 +23,7 @@ import numpy as np
 
 from predyn.atomic import atomic_write_text
 from predyn.errors import InputError
-from predyn.solution import SUMMARY_FILE, Solution
+from predyn.solution import SUMMARY_FILE, Solution, read_summary
 from predyn.solution.cycle import CYCLE_DIR
 from predyn.validation.features import (
     WalkCycle,
@@ -355,10 +355,7 @@ def compare_folder(folder: str | Path, norms: Norms | None = None, write: bool =
     if not (folder / CYCLE_DIR).is_dir() or not summary_path.is_file():
         raise InputError("expected a walk result folder (with cycle/ and summary.json)",
                          file=str(folder))
-    try:
-        summary = json.loads(summary_path.read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError) as exc:
-        raise InputError(f"cannot read: {exc}", file=str(summary_path)) from None
+    summary = read_summary(folder)
     cycle = Solution.load(folder / CYCLE_DIR)
     skeleton = _skeleton(cycle, folder)
     weight, mass = weight_and_mass(summary, skeleton, summary_path)
