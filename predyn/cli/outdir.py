@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import contextlib
 import datetime as _dt
-import errno
 import fcntl
 import glob
 import hashlib
@@ -37,6 +36,7 @@ from pathlib import Path
 from predyn import __version__
 from predyn.atomic import atomic_write_text, current_umask
 from predyn.errors import InputError
+from predyn.oserrors import file_kind, os_reason
 
 SUMMARY = "summary.json"
 #: Files that mark a folder as an earlier predyn result (safe to replace as a whole).
@@ -62,7 +62,7 @@ def check_out(out: Path | str, option: str = "--out", inputs: Iterable[Path] = (
     except FileNotFoundError:
         st = None
     except OSError as exc:
-        raise InputError(_reason(exc), file=text, key=option) from None
+        raise InputError(os_reason(exc), file=text, key=option) from None
     if st is not None and stat.S_ISLNK(st.st_mode):
         try:
             path = path.resolve(strict=True)
@@ -74,7 +74,7 @@ def check_out(out: Path | str, option: str = "--out", inputs: Iterable[Path] = (
         _check_parent(path, text, option)
         return path
     if not stat.S_ISDIR(st.st_mode):
-        raise InputError(f"expected a folder, got {_kind(st.st_mode)}", file=text, key=option)
+        raise InputError(f"expected a folder, got {file_kind(st.st_mode)}", file=text, key=option)
     try:
         cwd: Path | None = Path.cwd().resolve()
     except OSError:  # the current folder was removed
@@ -91,7 +91,7 @@ def check_out(out: Path | str, option: str = "--out", inputs: Iterable[Path] = (
     try:
         entries = [e.name for e in os.scandir(path)]
     except OSError as exc:
-        raise InputError(_reason(exc), file=text, key=option) from None
+        raise InputError(os_reason(exc), file=text, key=option) from None
     if entries and not any(m in entries for m in RESULT_MARKERS):
         raise InputError("expected a new or empty folder or an earlier predyn result; it holds "
                          "other files, which a run would replace", file=text, key=option)
@@ -113,34 +113,13 @@ def _check_parent(path: Path, text: str, option: str) -> None:
         except FileNotFoundError:
             parent = parent.parent
         except OSError as exc:
-            raise InputError(_reason(exc), file=text, key=option) from None
+            raise InputError(os_reason(exc), file=text, key=option) from None
     if not stat.S_ISDIR(st.st_mode):
-        raise InputError(f"cannot make a folder under {parent}: it is {_kind(st.st_mode)}",
+        raise InputError(f"cannot make a folder under {parent}: it is {file_kind(st.st_mode)}",
                          file=text, key=option)
     if not os.access(parent, os.W_OK | os.X_OK):
         raise InputError(f"cannot write in {parent} (read-only or immutable)", file=text,
                          key=option)
-
-
-def _reason(exc: OSError) -> str:
-    if exc.errno == errno.ENAMETOOLONG:
-        return "path too long (a part over 255 bytes or the whole over 4096)"
-    if exc.errno == errno.ENOTDIR:
-        return "a part of the path is a file, not a folder"
-    if exc.errno in (errno.EACCES, errno.EPERM):
-        return "permission denied"
-    if exc.errno == errno.EROFS:
-        return "read-only file system"
-    return exc.strerror or str(exc)
-
-
-def _kind(mode: int) -> str:
-    for test, name in ((stat.S_ISREG, "a file"), (stat.S_ISCHR, "a character device"),
-                       (stat.S_ISBLK, "a block device"), (stat.S_ISFIFO, "a FIFO"),
-                       (stat.S_ISSOCK, "a socket")):
-        if test(mode):
-            return name
-    return "not a folder"
 
 
 def run_stamp(configs: Iterable[Path], command: str) -> dict[str, object]:
@@ -181,7 +160,7 @@ class OutputFolder:
                                               dir=self.out.parent))
         except OSError as exc:
             self._release()
-            raise InputError(f"cannot write beside the folder: {_reason(exc)}",
+            raise InputError(f"cannot write beside the folder: {os_reason(exc)}",
                              file=str(self.out), key=self.option) from None
         except BaseException:
             self._release()
