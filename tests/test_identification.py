@@ -118,7 +118,12 @@ def test_pendulum_gauss_newton_beats_the_best_single_measure(tmp_path, client):
     assert torque_square["p"]["torque-square"] == 1.0 and torque_square["eps"] == best_single
     assert result.best_eps <= best_single
     assert rec["best"]["eps"] == result.best_eps and rec["initial"]["eps"] > 10 * best_single
-    assert abs(sum(result.best_p) - 1) < 1e-12 and min(result.best_p) >= 0
+    # the best is the search's lowest eps (baselines are only compared with), and its p and
+    # its index are the ones recorded for it
+    searched = [e for e in rec["evaluations"] if e["stage"] != "baseline"]
+    lowest = min(searched, key=lambda e: e["eps"])
+    assert rec["best"]["evaluation"] == lowest["index"] and lowest["eps"] == result.best_eps
+    assert lowest["p"] == list(result.best_p) == list(rec["best"]["p"].values())
     e = rec["evaluations"][-1]
     assert {"p", "eps", "angle_error", "torque_error", "status", "iterations",
             "wall_time_s", "warm_from"} <= set(e)

@@ -26,6 +26,7 @@ from predyn.identification.config import IdentifyConfig, load_identify_config
 from predyn.identification.evaluate import Evaluation, Evaluator
 from predyn.identification.outer import METHODS
 from predyn.identification.parameters import MeasureParameters
+from predyn.jsonable import jsonable
 
 JSON_FILE = "identify.json"
 BEST_DIR = "best"
@@ -175,8 +176,9 @@ def run_prepared(setup: Setup, out: Path, client: Any, log: TextIO | None) -> Id
             if searched.comparison else None}
     out.mkdir(parents=True, exist_ok=True)
     plot_convergence(record, out / PLOT_FILE)
-    atomic_write_text(out / JSON_FILE, json.dumps(_finite(record), indent=2, default=_json)
-                      + "\n")
+    # NaN (a part of eps with nothing to compare, a failed solve) is written as null
+    text = json.dumps(jsonable(record), indent=2, allow_nan=False, default=str)
+    atomic_write_text(out / JSON_FILE, text + "\n")
     return Identification(list(par.names), searched.p, searched.eps, record, out)
 
 
@@ -184,25 +186,6 @@ def _summary(e: Evaluation, names: tuple[str, ...]) -> dict[str, Any]:
     return {"p": dict(zip(names, e.p.tolist(), strict=True)), "eps": e.eps,
             "angle_error": e.angle, "torque_error": e.torque, "converged": e.converged,
             "evaluation": e.index}
-
-
-def _finite(x: Any) -> Any:
-    """NaN (a part of eps with nothing to compare, a failed solve) as JSON null."""
-    if isinstance(x, dict):
-        return {k: _finite(v) for k, v in x.items()}
-    if isinstance(x, list):
-        return [_finite(v) for v in x]
-    if isinstance(x, float) and not np.isfinite(x):
-        return None
-    return x
-
-
-def _json(x: Any) -> Any:
-    if isinstance(x, np.generic):
-        return x.item()
-    if isinstance(x, np.ndarray):
-        return x.tolist()
-    return str(x)
 
 
 def plot_convergence(record: dict[str, Any], path: Path) -> Path:

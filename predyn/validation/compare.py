@@ -23,6 +23,7 @@ import numpy as np
 
 from predyn.atomic import atomic_write_text
 from predyn.errors import InputError
+from predyn.jsonable import jsonable
 from predyn.solution import SUMMARY_FILE, Solution, read_summary
 from predyn.solution.cycle import CYCLE_DIR
 from predyn.validation.features import (
@@ -294,17 +295,6 @@ def compare(wc: WalkCycle, norms: Norms) -> dict[str, object]:
                                      "(internal, extensor/plantarflexor +), % of the cycle, m"},
             "summary": summarize(features, curves, norms.primary),
             "features": features, "curves": curves}
-
-
-def jsonable(obj: object) -> object:
-    """``obj`` with every NaN / inf replaced by None (strict JSON)."""
-    if isinstance(obj, dict):
-        return {k: jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [jsonable(v) for v in obj]
-    if isinstance(obj, float) and not np.isfinite(obj):
-        return None
-    return obj
 
 
 # -- a result folder ------------------------------------------------------------------------
