@@ -4,13 +4,14 @@ a killed worker's task retried, bad input (exit 2, nothing written)."""
 from __future__ import annotations
 
 import csv
-import json
 import os
 import signal
 
+import numpy as np
 import pytest
 
 from predyn.cli import main
+from predyn.solution import SOLUTION_FILE, Solution
 from predyn.studies.sweep import plan, run_sweep
 from tests.conftest import CONFIGS
 
@@ -37,9 +38,16 @@ def test_three_point_sweep_table_continuation_and_resume(tmp_path, capsys):
     assert float(rows[1]["objective"]) == pytest.approx(0.002605, rel=1e-3)  # docs/pendulum.md
     # two chains on two workers: point 0 and 2 start cold, point 1 from point 0
     assert [r["warm_start"] for r in rows] == ["False", "True", "False"]
+    # each row is its own folder's motion: recomputed from the saved torques (Simpson's rule
+    # of tau^2, the measure's quadrature), not copied from the summary the row was made from
+    solved = {}
     for r in rows:
-        summary = json.loads((out / r["folder"] / "summary.json").read_text())
-        assert summary["objective"] == pytest.approx(float(r["objective"]), rel=1e-9)
+        sol = Solution.load(out / r["folder"])
+        assert sol.final_time == pytest.approx(float(r["horizon.final_time"]), rel=1e-12)
+        y, h = sol.tau[0] ** 2, np.diff(sol.t[::2])
+        simpson = float(np.sum(h / 6 * (y[0:-1:2] + 4 * y[1::2] + y[2::2])))
+        assert simpson == pytest.approx(float(r["objective"]), rel=1e-8)
+        solved[r["folder"]] = (out / r["folder"] / SOLUTION_FILE).stat().st_mtime_ns
     import pyarrow.parquet as pq
 
     table = pq.read_table(out / "sweep.parquet")
@@ -51,6 +59,9 @@ def test_three_point_sweep_table_continuation_and_resume(tmp_path, capsys):
     assert main(args) == 0
     again = _rows(out / "sweep.csv")
     assert all(r["skipped"] == "True" for r in again)
+    # nothing was solved again: every solution file is the first run's, untouched
+    assert {r["folder"]: (out / r["folder"] / SOLUTION_FILE).stat().st_mtime_ns
+            for r in again} == solved
     assert [r["objective"] for r in again] == [r["objective"] for r in rows]
 
 
