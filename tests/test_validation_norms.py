@@ -3,8 +3,8 @@ the norms never enter a walk's NLP."""
 
 from __future__ import annotations
 
-import builtins
-import io
+import os
+import subprocess
 import sys
 from pathlib import Path
 
@@ -74,51 +74,91 @@ def test_bad_user_csv_names_file_and_column(tmp_path, text: str, key: str | None
         assert err.value.key == key and key in msg
 
 
-def _sagittal_nlp() -> dict[str, np.ndarray]:
-    """x0, bounds and f, g at x0 of the shipped sagittal walk's NLP."""
-    import casadi as ca
+#: Builds the shipped sagittal walk's NLP in a fresh interpreter and saves x0, the bounds and
+#: f, g at x0 to argv[2]. With argv[1] == "hidden", before predyn is imported at all, every
+#: open of the normative data file fails and predyn.validation cannot be imported: no module
+#: can have read or cached the norms first, so a build that uses them fails or differs.
+BUILD_NLP = r"""
+import builtins, importlib.abc, io, sys
+import numpy as np
 
-    from predyn.config import load_config
-    from predyn.studies import walk
+if sys.argv[1] == "hidden":
+    real_open = io.open
 
-    pred = walk.build(load_config(ROOT / "configs" / "walk_sagittal.yaml"), None, log=None)
-    nlp = pred.study.transcription.transcribe(pred.problem, walk.kinematic_guess(pred))
-    f, g = ca.Function("fg", [nlp.x], [nlp.f, nlp.g])(nlp.x0)
-    return {"x0": nlp.x0, "lbx": nlp.lbx, "ubx": nlp.ubx, "lbg": nlp.lbg, "ubg": nlp.ubg,
-            "f": np.asarray(f).ravel(), "g": np.asarray(g).ravel()}
-
-
-def test_walk_nlp_does_not_change_without_the_normative_data(monkeypatch) -> None:
-    """The norms validate, they do not drive: with the data file absent (every open of it
-    fails, predyn.validation cannot be imported) the NLP is the same to the last bit, and the
-    normal build never opens the file."""
-    N.load_norms()  # the norms loaded and in memory, as after a `predyn compare`
-    opened: list[str] = []
-    real_open = builtins.open
-
-    def watching_open(file, *args, **kwargs):  # noqa: ANN001, ANN002, ANN003
-        opened.append(str(file))
-        return real_open(file, *args, **kwargs)
-
-    monkeypatch.setattr(builtins, "open", watching_open)
-    monkeypatch.setattr(io, "open", watching_open)
-    normal = _sagittal_nlp()
-    assert not [f for f in opened if N.NORMS_FILE.name in f]
-
-    def hidden_open(file, *args, **kwargs):  # noqa: ANN001, ANN002, ANN003
-        if N.NORMS_FILE.name in str(file):
+    def hidden_open(file, *args, **kwargs):
+        if "normative_gait" in str(file):
             raise FileNotFoundError(file)
         return real_open(file, *args, **kwargs)
 
-    monkeypatch.setattr(builtins, "open", hidden_open)
-    monkeypatch.setattr(io, "open", hidden_open)
-    with pytest.raises(InputError, match="cannot read normative data"):
-        N.load_norms()  # the file is really out of reach
-    for mod in [m for m in sys.modules if m.startswith("predyn.validation")]:
-        monkeypatch.setitem(sys.modules, mod, None)  # import predyn.validation -> ImportError
-    with pytest.raises(ImportError):
-        import predyn.validation.norms  # noqa: F401
-    hidden = _sagittal_nlp()
+    builtins.open = io.open = hidden_open
+
+    class NoValidation(importlib.abc.MetaPathFinder):
+        def find_spec(self, name, path, target=None):
+            if name == "predyn.validation" or name.startswith("predyn.validation."):
+                raise ImportError(f"{name} is hidden")
+            return None
+
+    sys.meta_path.insert(0, NoValidation())
+
+import casadi as ca
+
+from predyn.config import load_config
+from predyn.studies import walk
+
+pred = walk.build(load_config("configs/walk_sagittal.yaml"), None, log=None)
+nlp = pred.study.transcription.transcribe(pred.problem, walk.kinematic_guess(pred))
+f, g = ca.Function("fg", [nlp.x], [nlp.f, nlp.g])(nlp.x0)
+np.savez(sys.argv[2], x0=nlp.x0, lbx=nlp.lbx, ubx=nlp.ubx, lbg=nlp.lbg, ubg=nlp.ubg,
+         f=np.asarray(f).ravel(), g=np.asarray(g).ravel())
+if sys.argv[1] == "hidden":
+    assert not any(m.startswith("predyn.validation") for m in sys.modules)
+"""
+
+
+def _run(script: str, *args: str) -> subprocess.CompletedProcess:
+    """``script`` in a fresh interpreter at the repository root, predyn importable."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
+        [str(ROOT), *filter(None, [os.environ.get("PYTHONPATH")])])}
+    return subprocess.run([sys.executable, "-c", script, *args], cwd=ROOT, env=env,
+                          capture_output=True, text=True, timeout=600)
+
+
+def _sagittal_nlp(tmp_path: Path, mode: str) -> dict[str, np.ndarray]:
+    """x0, bounds and f, g at x0 of the shipped sagittal walk's NLP, built in a fresh process
+    (``mode``: ``"normal"`` or ``"hidden"``, see :data:`BUILD_NLP`)."""
+    out = tmp_path / f"{mode}.npz"
+    run = _run(BUILD_NLP, mode, str(out))
+    assert run.returncode == 0, run.stderr[-2000:]
+    with np.load(out) as data:
+        return {k: np.array(data[k]) for k in data.files}
+
+
+def test_the_hidden_mode_hides_the_norms() -> None:
+    """The hidden mode can make a build fail: in it the validation package cannot be imported
+    and the norms' file cannot be read (so the equality below is not a mode hiding nothing)."""
+    probe = BUILD_NLP.split("import casadi")[0] + """
+from predyn.errors import InputError
+try:
+    import predyn.validation
+except ImportError:
+    print("no-import")
+sys.meta_path.pop(0)  # let the loader itself be imported, to try the file
+from predyn.validation import norms
+try:
+    norms.load_norms()
+except InputError:
+    print("no-file")
+"""
+    run = _run(probe, "hidden")
+    assert run.stdout.split() == ["no-import", "no-file"], run.stderr[-2000:]
+
+
+def test_walk_nlp_does_not_change_without_the_normative_data(tmp_path) -> None:
+    """The norms validate, they do not drive: built in a process where the data file cannot
+    be opened and predyn.validation cannot be imported from the start, the NLP is the same to
+    the last bit as the normal build's."""
+    normal = _sagittal_nlp(tmp_path, "normal")
+    hidden = _sagittal_nlp(tmp_path, "hidden")
     assert normal.keys() == hidden.keys()
     for key in normal:
         np.testing.assert_array_equal(normal[key], hidden[key], err_msg=key)
