@@ -29,8 +29,10 @@ def _config(tmp: Path, model: Path, subject: dict | None) -> Path:
 
 
 def test_generated_models_are_recognized_and_rescaled() -> None:
+    from predyn.skeleton.subject import GeneratedURDF
+
     gen = generated_model(MODELS / "human55.urdf")
-    assert gen is not None and (gen.stature, gen.mass) == (1.75, 75.0)
+    assert isinstance(gen, GeneratedURDF) and (gen.stature, gen.mass) == (1.75, 75.0)
     arms = generated_model(MODELS / "sagittal_arms.urdf")
     assert arms is not None and "12-DOF" in arms.text_for(1.6, 60.0)
     assert generated_model(MODELS / "pendulum.urdf") is None

@@ -29,8 +29,11 @@ _BUILDERS: dict[str, list[Callable[[float, float], str]]] = {
 
 
 @dataclass(frozen=True)
-class GeneratedModel:
-    """A URDF that predyn's generator reproduces: its builder and subject."""
+class GeneratedURDF:
+    """A URDF file that predyn's generator reproduces: its builder and subject.
+
+    (Not :class:`predyn.config.walk.GeneratedModel`, the config's request to generate a model.)
+    """
 
     build: Callable[[float, float], str]
     stature: float  # m
@@ -41,8 +44,9 @@ class GeneratedModel:
         return self.build(stature, mass)
 
 
-def generated_model(path: str | Path) -> GeneratedModel | None:
-    """The generator of the URDF at ``path``, or None when predyn cannot reproduce the file."""
+def generated_model(path: str | Path) -> GeneratedURDF | None:
+    """The generator of the URDF at ``path`` (a :class:`GeneratedURDF`), or None when predyn
+    cannot reproduce the file."""
     text = Path(path).read_text()
     match = _HEADER.search(text[:2000])
     if match is None:
@@ -50,5 +54,5 @@ def generated_model(path: str | Path) -> GeneratedModel | None:
     stature, mass = float(match["stature"]), float(match["mass"])
     for build in _BUILDERS.get(match["fn"], []):
         if build(stature, mass) == text:
-            return GeneratedModel(build, stature, mass)
+            return GeneratedURDF(build, stature, mass)
     return None
