@@ -1,4 +1,5 @@
-"""Shared fixtures: paths of the repository and the pendulum problem of the paper."""
+"""Shared fixtures and helpers: paths of the repository's models and configs, config files
+written for a test, a model with another gravity, and the pendulum problem of the paper."""
 
 from __future__ import annotations
 
@@ -9,13 +10,57 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 MODELS = ROOT / "models"
 CONFIGS = ROOT / "configs"
+HUMAN55 = MODELS / "human55.urdf"
+SAGITTAL = MODELS / "sagittal.urdf"
+PENDULUM = MODELS / "pendulum.urdf"
+#: the shipped walk configs: the 55-DOF human and the sagittal model
+WALK55_CONFIG = CONFIGS / "walk.yaml"
+WALK_SAGITTAL_CONFIG = CONFIGS / "walk_sagittal.yaml"
+#: solver settings of the tests' coarse sagittal walks (quiet, a tolerance they all reach)
+SMALL_WALK_SOLVER = {"tolerance": 1e-6, "max_iterations": 1500, "progress_every": 0}
+
+
+def config_data(path: Path) -> dict:
+    """A shipped config file's data (YAML), to change for a test."""
+    import yaml
+
+    return yaml.safe_load(Path(path).read_text())
+
+
+def write_config(folder: Path, data: dict, name: str = "walk.yaml") -> Path:
+    """``data`` written as the YAML config ``folder/name``."""
+    import yaml
+
+    path = Path(folder) / name
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def sagittal_walk_data(nodes: int = 12, **changes: object) -> dict:
+    """The shipped sagittal walk config on a coarse mesh: the model path made absolute (the
+    file is written elsewhere), ``nodes`` intervals and ``changes`` to the top-level keys."""
+    data = config_data(WALK_SAGITTAL_CONFIG)
+    data["model"] = str(SAGITTAL)
+    data["transcription"] = {"nodes": nodes}
+    data.update(changes)
+    return data
+
+
+def human55_walk_data(nodes: int = 4, **changes: object) -> dict:
+    """The shipped 55-DOF walk config (``configs/walk.yaml``), the model path made absolute,
+    on ``nodes`` intervals, with ``changes`` to the top-level keys."""
+    data = config_data(WALK55_CONFIG)
+    data["model"] = str(HUMAN55)
+    data["transcription"] = {"nodes": nodes}
+    data.update(changes)
+    return data
 
 
 @pytest.fixture(scope="session")
 def pendulum():
     from predyn.skeleton import Skeleton
 
-    return Skeleton.from_urdf(MODELS / "pendulum.urdf")
+    return Skeleton.from_urdf(PENDULUM)
 
 
 @pytest.fixture(scope="session")

@@ -12,8 +12,8 @@ import pytest
 from predyn.dynamics import MirrorMap, inverse_dynamics, mirror_map
 from predyn.errors import ModelError
 from predyn.skeleton import Skeleton
+from tests.conftest import HUMAN55
 
-HUMAN55 = Path(__file__).resolve().parents[1] / "models" / "human55.urdf"
 N_STATES = 20
 
 

@@ -28,8 +28,8 @@ from predyn.export.storage import read_storage
 from predyn.skeleton import Skeleton
 from predyn.solution import Solution
 from predyn.solution.solution import PASSIVE_EXTRA
+from tests.conftest import HUMAN55, WALK_SAGITTAL_CONFIG
 
-ROOT = Path(__file__).resolve().parents[1]
 TOOL = Path(__file__).with_name("opensim_tool.py")
 HAS_OPENSIM = importlib.util.find_spec("opensim") is not None
 HAS_EZC3D = importlib.util.find_spec("ezc3d") is not None
@@ -49,7 +49,7 @@ REFINE = 2
 def walk(tmp_path_factory: pytest.TempPathFactory):
     """The sagittal walk as a user runs it, then ``predyn export DIR --format all``."""
     out = tmp_path_factory.mktemp("export") / "walk2d"
-    assert main(["predict", str(ROOT / "configs" / "walk_sagittal.yaml"), "--out", str(out),
+    assert main(["predict", str(WALK_SAGITTAL_CONFIG), "--out", str(out),
                  "--quiet", "--no-html"]) == 0
     formats = ["osim", "mot", "trc"] + (["c3d"] if HAS_EZC3D else [])
     args = ["export", str(out)] + [a for f in formats for a in ("--format", f)]
@@ -237,7 +237,7 @@ def test_opensim_loads_model_and_agrees_on_kinematics_and_dynamics(walk) -> None
 @needs_opensim
 def test_opensim_human55_at_static_poses(tmp_path: Path) -> None:
     """The 55-DOF model: FK and OpenSim's inverse dynamics (gravity only) at static poses."""
-    sk = Skeleton.from_urdf(ROOT / "models" / "human55.urdf")
+    sk = Skeleton.from_urdf(HUMAN55)
     lo, hi = sk.position_limits
     rng = np.random.default_rng(3)
     poses = rng.uniform(np.maximum(lo, -0.8), np.minimum(hi, 0.8), size=(4, sk.nq)).T

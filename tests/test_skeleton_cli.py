@@ -12,8 +12,8 @@ import pytest
 from predyn.cli import main
 from predyn.skeleton import build_human55, build_sagittal
 from predyn.skeleton.info import model_info
+from tests.conftest import HUMAN55, SAGITTAL
 
-ROOT = Path(__file__).resolve().parents[1]
 ERD = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix/share/example-robot-data/robots"
 HUMAN = ERD / "human_description/robots/human.urdf"
 TALOS = ERD / "talos_data/robots/talos_reduced.urdf"
@@ -35,7 +35,7 @@ def test_build_writes_the_generator_output(tmp_path, capsys):
 
 
 def test_info_on_human55(capsys):
-    assert main(["model", "info", str(ROOT / "models/human55.urdf")]) == 0
+    assert main(["model", "info", str(HUMAN55)]) == 0
     out = capsys.readouterr().out
     assert "nq 55, nv 55" in out
     assert "pelvis_tx" in out and "right_toe_flexion" in out
@@ -44,7 +44,7 @@ def test_info_on_human55(capsys):
     row = next(ln for ln in out.splitlines() if " left_knee_flexion " in ln).split()
     assert row[2] == "revolute" and row[3:6] == ["+0.000", "+1.000", "+0.000"]
     assert row[6:9] == ["-5.0", "135.0", "deg"]
-    info = model_info(ROOT / "models/human55.urdf")
+    info = model_info(HUMAN55)
     assert len(info.dofs) == 55 and info.nframes > 55
     assert [r.joint for r in info.dofs[:3]] == ["pelvis_tx", "pelvis_ty", "pelvis_tz"]
 
@@ -62,7 +62,7 @@ def test_info_on_third_party_models(path, root, nv, capsys):
 
 def test_info_as_a_subprocess():
     r = subprocess.run([sys.executable, "-m", "predyn", "model", "info",
-                        str(ROOT / "models/sagittal.urdf")],
+                        str(SAGITTAL)],
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     assert "nq 10, nv 10" in r.stdout and "l5s1_flexion" in r.stdout

@@ -22,8 +22,8 @@ from predyn.skeleton import (
 )
 from predyn.skeleton.anthropometry import DE_LEVA_MALE, REFERENCE_STATURE
 from predyn.skeleton.urdf_writer import mirror_name
+from tests.conftest import MODELS
 
-MODELS = Path(__file__).resolve().parents[1] / "models"
 S = np.diag([1.0, -1.0, 1.0])  # reflection y -> -y
 
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-import yaml
 
 from predyn.cli import main
 from predyn.config import load_config
@@ -13,19 +12,17 @@ from predyn.errors import ConfigError
 from predyn.skeleton import Skeleton
 from predyn.skeleton.subject import generated_model
 from predyn.studies import walk
-from tests.conftest import CONFIGS, MODELS
+from tests.conftest import MODELS, WALK_SAGITTAL_CONFIG, config_data, write_config
 
 
 def _config(tmp: Path, model: Path, subject: dict | None) -> Path:
-    data = yaml.safe_load((CONFIGS / "walk_sagittal.yaml").read_text())
+    data = config_data(WALK_SAGITTAL_CONFIG)
     data["model"] = str(model)
     if subject is None:
         del data["subject"]
     else:
         data["subject"] = subject
-    path = tmp / "walk.yaml"
-    path.write_text(yaml.safe_dump(data))
-    return path
+    return write_config(tmp, data)
 
 
 def test_generated_models_are_recognized_and_rescaled() -> None:
@@ -82,9 +79,9 @@ def test_sagittal_stage_of_a_foreign_urdf_is_refused(tmp_path: Path) -> None:
     edited.write_text((MODELS / "sagittal.urdf").read_text().replace(
         '<mass value="5.589886875"/>', '<mass value="6.0"/>'))
     path = _config(tmp_path, edited, None)
-    data = yaml.safe_load(path.read_text())
+    data = config_data(path)
     data["solver"]["initial_guess"] = "sagittal"
-    path.write_text(yaml.safe_dump(data))
+    write_config(tmp_path, data)
     cfg = load_config(path)
     pred = walk.build(cfg, tmp_path / "out", log=None)
     with pytest.raises(ConfigError, match="solver.initial_guess: the sagittal stage needs"):

@@ -6,25 +6,15 @@ import shutil
 from pathlib import Path
 
 import pytest
-import yaml
 
 from predyn.config import load_config
 from predyn.studies import gait_library, walk
-
-ROOT = Path(__file__).resolve().parents[1]
-SAGITTAL = ROOT / "models" / "sagittal.urdf"
+from tests.conftest import SMALL_WALK_SOLVER, sagittal_walk_data, write_config
 
 
 def _config(tmp: Path, name: str, **changes: object) -> Path:
-    data = yaml.safe_load((ROOT / "configs" / "walk_sagittal.yaml").read_text())
-    data["model"] = str(SAGITTAL)
-    data["transcription"] = {"nodes": 12}
-    data["solver"] = {"tolerance": 1e-6, "max_iterations": 1500, "progress_every": 0,
-                      "initial_guess": "library"}
-    data.update(changes)
-    path = tmp / f"{name}.yaml"
-    path.write_text(yaml.safe_dump(data))
-    return path
+    solver = {**SMALL_WALK_SOLVER, "initial_guess": "library"}
+    return write_config(tmp, sagittal_walk_data(12, solver=solver, **changes), f"{name}.yaml")
 
 
 @pytest.fixture(scope="module")

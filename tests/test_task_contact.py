@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import casadi as ca
 import numpy as np
 import pinocchio as pin
@@ -19,9 +17,9 @@ from predyn.task.contact import (
     step_loaded,
 )
 from predyn.task.loads import PointLoad, add_loads
+from tests.conftest import HUMAN55, SAGITTAL
 
-ROOT = Path(__file__).resolve().parents[1]
-MODELS = {name: ROOT / "models" / f"{name}.urdf" for name in ("human55", "sagittal")}
+MODELS = {"human55": HUMAN55, "sagittal": SAGITTAL}
 POINTS = [ContactPoint(f"{s}_{n}", s, "heel" if n == "heel" else "forefoot")
           for s in ("left", "right") for n in ("heel", "met1", "met5", "toe")]
 

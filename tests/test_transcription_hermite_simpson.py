@@ -109,8 +109,7 @@ def test_unactuated_scale_floor_is_the_mass_matrix_entry_times_the_models_g(pend
     """An unactuated row the guess leaves almost unloaded is scaled by M_ii |g|, |g| the
     problem's model's: with g doubled, the floor doubles."""
     from predyn.transcription.hermite_simpson import _Builder
-
-    from .conftest import with_gravity
+    from tests.conftest import with_gravity
 
     floors = []
     for skeleton in (pendulum, with_gravity(pendulum, 2.0 * pendulum.gravity)):

@@ -13,8 +13,7 @@ import pytest
 
 from predyn.errors import InputError
 from predyn.validation import norms as N
-
-ROOT = Path(__file__).resolve().parents[1]
+from tests.conftest import ROOT
 
 
 def test_packaged_data_has_sources_and_consistent_curves() -> None:

@@ -19,6 +19,7 @@ import pytest
 
 from predyn.solution import Solution
 from predyn.viz.snapshot import CHROMIUM, INSTALL_HINT, SCENE_READY_JS
+from tests.conftest import HUMAN55, ROOT
 
 # CI sets PREDYN_REQUIRE_BROWSER=1: there a missing browser is a failure, not a skip.
 if os.environ.get("PREDYN_REQUIRE_BROWSER") == "1" and not CHROMIUM.exists():
@@ -31,8 +32,6 @@ pytestmark = [
                               f"{INSTALL_HINT}"),
 ]
 
-ROOT = Path(__file__).resolve().parents[1]
-HUMAN55 = ROOT / "models" / "human55.urdf"
 LIVE_PORT = 7391  # fixed, moved up if something else holds it
 TOL = 1e-3  # m
 

@@ -16,9 +16,7 @@ from predyn.solution import Solution
 from predyn.viz import export_html, serve, show
 from predyn.viz.demo import demo_solution
 from predyn.viz.server import PortInUse, first_free_port, port_is_free
-
-ROOT = Path(__file__).resolve().parents[1]
-HUMAN55 = ROOT / "models" / "human55.urdf"
+from tests.conftest import HUMAN55, ROOT
 
 
 @pytest.fixture(scope="module")

@@ -18,9 +18,7 @@ from predyn.viz.playback import ROOT, Playback
 from predyn.viz.recorder import RecordingWindow
 from predyn.viz.scene import SkeletonScene, stick_figure
 from predyn.viz.shapes import Y_TO_Z, PlacedMesh, capsule_mesh, geometry_object, material
-
-ROOT_DIR = Path(__file__).resolve().parents[1]
-PENDULUM = ROOT_DIR / "models" / "pendulum.urdf"
+from tests.conftest import PENDULUM
 
 
 def pendulum_solution(final_time: float = 0.5, intervals: int = 10) -> Solution:

@@ -12,25 +12,18 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 import pytest
-import yaml
 
 from predyn.config import load_config
 from predyn.studies import walk
-
-ROOT = Path(__file__).resolve().parents[1]
-HUMAN55 = ROOT / "models" / "human55.urdf"
+from tests.conftest import HUMAN55, WALK55_CONFIG, config_data, human55_walk_data, write_config
 
 pytestmark = pytest.mark.skipif(not HUMAN55.is_file(), reason="models/human55.urdf missing")
 
 
 def _prediction(tmp: Path, nodes: int, **solver: object) -> walk.WalkPrediction:
-    data = yaml.safe_load((ROOT / "configs" / "walk.yaml").read_text())
-    data["model"] = str(HUMAN55)
-    data["transcription"] = {"nodes": nodes}
+    data = human55_walk_data(nodes)
     data["solver"] = {**data.get("solver", {}), "progress_every": 0, **solver}
-    path = tmp / "walk55.yaml"
-    path.write_text(yaml.safe_dump(data))
-    return walk.build(load_config(path), tmp / "out", log=None)
+    return walk.build(load_config(write_config(tmp, data, "walk55.yaml")), tmp / "out", log=None)
 
 
 def test_nlp_is_well_posed(tmp_path: Path) -> None:
@@ -88,12 +81,10 @@ def test_toes_of_a_rigid_foot_guess_stay_above_the_metatarsals(tmp_path: Path) -
 
 def test_shipped_config_converges(tmp_path: Path) -> None:
     """configs/walk.yaml as the README runs it (library start): physics and gait features."""
-    data = yaml.safe_load((ROOT / "configs" / "walk.yaml").read_text())
+    data = config_data(WALK55_CONFIG)
     data["model"] = str(HUMAN55)
     data["solver"]["progress_every"] = 0
-    path = tmp_path / "walk55.yaml"
-    path.write_text(yaml.safe_dump(data))
-    cfg = load_config(path)
+    cfg = load_config(write_config(tmp_path, data, "walk55.yaml"))
     step = walk.run(cfg, tmp_path / "out", log=None)
     assert step.converged, step.status
     s = step.summary
@@ -129,12 +120,8 @@ def test_shipped_config_converges(tmp_path: Path) -> None:
 def test_joint_ranges_narrow_a_dof_and_its_twin(tmp_path: Path) -> None:
     from predyn.errors import ConfigError
 
-    data = yaml.safe_load((ROOT / "configs" / "walk.yaml").read_text())
-    data["model"] = str(HUMAN55)
-    data["transcription"] = {"nodes": 4}
-    data["joint_ranges"] = {"left_shoulder_abduction": [-10.0, 30.0]}
-    path = tmp_path / "w.yaml"
-    path.write_text(yaml.safe_dump(data))
+    data = human55_walk_data(joint_ranges={"left_shoulder_abduction": [-10.0, 30.0]})
+    path = write_config(tmp_path, data, "w.yaml")
     pred = walk.build(load_config(path), tmp_path / "out", log=None)
     names = pred.skeleton.dof_names
     b = pred.problem.bounds
@@ -148,20 +135,14 @@ def test_joint_ranges_narrow_a_dof_and_its_twin(tmp_path: Path) -> None:
                              ({"left_shoulder_abduction": [30, -10]}, "lower < upper"),
                              ({"left_shoulder_abduction": [-90, 30]}, "inside the model")):
         data["joint_ranges"] = ranges
-        path.write_text(yaml.safe_dump(data))
+        write_config(tmp_path, data, "w.yaml")
         with pytest.raises(ConfigError, match=expected) as err:
             walk.build(load_config(path), tmp_path / "out", log=None)
         assert f"joint_ranges.{next(iter(ranges))}" in str(err.value)
 
 
 def _walk_config(tmp_path: Path, **changes: object) -> Path:
-    data = yaml.safe_load((ROOT / "configs" / "walk.yaml").read_text())
-    data["model"] = str(HUMAN55)
-    data["transcription"] = {"nodes": 4}
-    data.update(changes)
-    path = tmp_path / "w.yaml"
-    path.write_text(yaml.safe_dump(data))
-    return path
+    return write_config(tmp_path, human55_walk_data(**changes), "w.yaml")
 
 
 def test_joint_weights_apply_to_the_twin_and_the_stage_keeps_its_own(tmp_path: Path) -> None:

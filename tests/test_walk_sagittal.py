@@ -9,30 +9,21 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
 from predyn.config import load_config
 from predyn.solution import Solution
 from predyn.studies import walk, walk_summary
+from tests.conftest import SAGITTAL, SMALL_WALK_SOLVER, sagittal_walk_data, write_config
 
-ROOT = Path(__file__).resolve().parents[1]
-SAGITTAL = ROOT / "models" / "sagittal.urdf"
 NODES = 12
 
 pytestmark = pytest.mark.skipif(not SAGITTAL.is_file(), reason="models/sagittal.urdf missing")
 
 
 def _config(tmp: Path, **overrides: object) -> Path:
-    data = yaml.safe_load((ROOT / "configs" / "walk_sagittal.yaml").read_text())
-    data["model"] = str(SAGITTAL)
-    data["transcription"] = {"nodes": NODES}
     # constr_viol_tol bounds the scaled EOM rows, whose scales are at most ~2 body weights
-    data["solver"] = {"tolerance": 1e-6, "max_iterations": 1500, "progress_every": 0,
-                      "ipopt": {"constr_viol_tol": 1e-9}}
-    data.update(overrides)
-    path = tmp / "walk.yaml"
-    path.write_text(yaml.safe_dump(data))
-    return path
+    solver = {**SMALL_WALK_SOLVER, "ipopt": {"constr_viol_tol": 1e-9}}
+    return write_config(tmp, sagittal_walk_data(NODES, solver=solver, **overrides))
 
 
 @pytest.fixture(scope="module")

@@ -15,9 +15,8 @@ import numpy as np
 
 from predyn.skeleton import Skeleton
 from predyn.solution import Solution
+from tests.conftest import HUMAN55
 
-ROOT = Path(__file__).resolve().parents[1]
-HUMAN55 = ROOT / "models" / "human55.urdf"
 T2 = 1.0  # cycle duration (s)
 INTERVALS = 200  # collocation intervals of the cycle
 HS = 0.03  # right heel strike (s), on a node
