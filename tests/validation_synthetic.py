@@ -15,15 +15,15 @@ import numpy as np
 
 from predyn.skeleton import Skeleton
 from predyn.solution import Solution
+from tests.conftest import HUMAN55
 
-ROOT = Path(__file__).resolve().parents[1]
-HUMAN55 = ROOT / "models" / "human55.urdf"
 T2 = 1.0  # cycle duration (s)
 INTERVALS = 200  # collocation intervals of the cycle
 HS = 0.03  # right heel strike (s), on a node
 STANCE = 0.60  # fraction of the cycle
 MASS = 75.0
-BW = MASS * 9.81
+#: its weight (N) under the model's g, so that validation's mass W / |g| is MASS again
+BW = MASS * Skeleton.from_urdf(HUMAN55, visuals=False).gravity_magnitude
 
 
 def bump(p: np.ndarray, centre: float, kappa: float) -> np.ndarray:

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from predyn.grf import CONTACT_THRESHOLD_BW, force_peaks
 from predyn.solution import Solution
 from predyn.solution.units import column
 from predyn.studies.walk_guess import SIDES
@@ -20,8 +21,6 @@ from predyn.studies.walk_guess import SIDES
 if TYPE_CHECKING:
     from predyn.studies.walk import WalkPrediction
 
-#: Vertical force (fraction of body weight) above which a foot counts as on the ground.
-LOADED_THRESHOLD_BW = 0.01
 #: Points per interval of the fine grid used for checks between collocation points.
 FINE = 10
 
@@ -56,13 +55,6 @@ def cop_inside(wrench: dict[str, dict[str, np.ndarray]], loaded_tol: float) -> b
             if not _inside(cop[:2, j], pts[:2, j, :][:, on].T):
                 return False
     return True
-
-
-def _peaks(y: np.ndarray, prominence: float) -> list[float]:
-    from scipy.signal import find_peaks
-
-    idx, _ = find_peaks(np.concatenate([[0.0], y, [0.0]]), prominence=prominence)
-    return [float(y[i - 1]) for i in idx]
 
 
 def peaks_and_valley(fz: np.ndarray, loaded: np.ndarray) -> dict[str, float]:
@@ -140,7 +132,7 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: 
     xd = contact.velocities_at(s["q"], s["v"])
     lead_side = pred.config.leading
     fz_lead = wf[lead_side]["grf"][2] / BW
-    on = {side: wf[side]["grf"][2] / BW > LOADED_THRESHOLD_BW for side in wf}
+    on = {side: wf[side]["grf"][2] / BW > CONTACT_THRESHOLD_BW for side in wf}
     both = np.logical_and(*[on[side] for side in SIDES])
     # Scheduled contact on the fine grid: inside intervals loaded at both ends and midpoint.
     mask = cycle_loaded(pred, cycle.t.size)
@@ -169,7 +161,7 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: 
         "cadence_steps_min": 60.0 / T,
         "stance_fraction": float(np.mean(on[lead_side][:-1])),
         "double_support_fraction": float(np.mean(both[:-1])),
-        "peak_vertical_grf_bw": _peaks(fz_lead, prominence=0.05),
+        "peak_vertical_grf_bw": [float(fz_lead[i]) for i in force_peaks(fz_lead, 0.05)],
         "vertical_grf_bw": peaks_and_valley(fz_lead, on[lead_side]),
         "symmetry_residual": pred.symmetry.residual(step.q, step.v),
         "max_penetration_m": float(max(0.0, -float(np.min(
@@ -185,6 +177,7 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: 
         "translation_range_m": {names[i]: [float(cycle.q[i].min()), float(cycle.q[i].max())]
                                 for i in range(len(names)) if i not in revolute},
         "body_weight_n": BW,
+        "gravity_m_s2": sk.gravity_magnitude,
         "total_mass_kg": float(sk.total_mass),
         "leading_foot": lead_side,
         "subject": {"stature": pred.config.subject.stature, "mass": pred.config.subject.mass},
