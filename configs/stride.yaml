@@ -1,4 +1,6 @@
-# One step of normal walking with the 55-DOF digital human (predictive dynamics, Xiang et al.).
+# A full gait cycle (both steps, no left-right symmetry assumed) of normal walking, 55-DOF
+# digital human. q(T) = q(0) + 2 L e_x: the stride ends where it began, a stride length ahead.
+# Without per-side changes it should reproduce configs/walk.yaml's step and its mirror image.
 # Available information: subject, speed and step length, the contact schedule's event
 # fractions (Perry: heel strike 0 %, foot flat 8 %, heel off 31 %, toe off 60 % of the cycle,
 # so each double support is 10 % of the cycle), friction. Everything else is predicted.
@@ -22,7 +24,7 @@ measure: effort     # integral of sum (tau_i / tau_max_i)^2
 # cross. None of it comes from gait data.
 passive_moments: {scale: 1.0, legs: riener-edrich}
 actuators: {time_constant: 0.035}
-# 12 intervals (44 ms each): the 55-DOF cost per iteration grows with the mesh (docs/walking.md).
+# 24 intervals over the stride (44 ms each, as the walk's 12 per step): the 55-DOF cost per iteration grows with the mesh (docs/walking.md).
 # torque_scale_floor: an unloaded torque (a hanging arm) is scaled by at least 10 % of its limit.
 transcription: {nodes: 24, torque_scale_floor: 0.1}
 # initial_guess: library starts from the nearest solved gait shipped with predyn

@@ -56,7 +56,7 @@ from predyn.studies.walk_guess import (
     place_stairs,
 )
 from predyn.studies.walk_schedule import GaitSchedule
-from predyn.studies.walk_summary import grf_csv, summarize
+from predyn.studies.walk_summary import asymmetry, grf_csv, summarize
 from predyn.study import Study
 from predyn.task import (
     BoundaryCondition,
@@ -505,6 +505,8 @@ def postprocess(pred: WalkPrediction, step: Solution, out: Path | None,
         for sol in (step, cycle):
             sol.extras[PASSIVE_EXTRA] = pred.passive.moments(sol.q, sol.v)
     step.summary.update(summarize(pred, step, cycle, time.perf_counter() - wall_start, wrench))
+    if pred.is_stride:
+        step.summary["asymmetry"] = asymmetry(pred, step)
     cycle.summary.update({k: step.summary[k] for k in (
         "speed_m_s", "step_length_m", "step_time_s", "cadence_steps_min", "dof", "nodes")})
     if out is not None:

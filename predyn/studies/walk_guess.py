@@ -258,7 +258,10 @@ def place_stairs(pred: WalkPrediction, provider) -> None:  # noqa: ANN001 - a Gu
     times = np.linspace(0.0, pred.step_time, 21)  # a grid the provider's schedule knows
     x = pred.contact.positions_at(provider(times)["q"])  # (3, 21, P)
     ids = pred.contact.group_indices(pred.config.leading)
-    centre = float(np.mean(x[0, 3, ids]))  # at 15 % of the step
+    # the middle of the foot's extent over the first half of the step (heel strike to
+    # foot flat and beyond: the heel's and the forefoot's positions while they stand)
+    xs = x[0, :11][:, ids]
+    centre = 0.5 * float(xs.min() + xs.max())
     pred.contact.ground = Stairs(g.rise, g.going, g.count, start=centre - g.going / 2,
                                  level=g.level, edge=g.edge)
 

@@ -76,7 +76,10 @@ def peaks_and_valley(fz: np.ndarray, loaded: np.ndarray) -> dict[str, float]:
 
 
 def cycle_loaded(pred: WalkPrediction, n_points: int) -> np.ndarray:
-    """(P, n_points) scheduled contact over the cycle: the step's, then its mirror's."""
+    """(P, n_points) scheduled contact over the cycle: the step's, then its mirror's (a
+    stride's own schedule)."""
+    if pred.is_stride:
+        return pred.contact.loaded(n_points)
     m = (n_points + 1) // 2
     step = pred.contact.loaded(m)
     twin = step[pred.contact.twin_indices()]
@@ -212,3 +215,46 @@ def grf_csv(cycle: Solution, body_weight: float) -> str:
     return buf.getvalue()
 
 
+
+
+def symmetry_index(right: float, left: float) -> float:
+    """Robinson et al. (1987): SI = 100 (R - L) / ((R + L) / 2) (%; 0: symmetric)."""
+    mean = 0.5 * (right + left)
+    return float(100.0 * (right - left) / mean) if mean != 0 else 0.0
+
+
+def asymmetry(pred: WalkPrediction, stride: Solution) -> dict[str, dict[str, float]]:
+    """Left and right figures of a predicted stride and their symmetry indices.
+
+    Step length: how far a heel lands ahead of the other heel (m; the two add up to the
+    stride); stance: the fraction of the cycle the foot carries more than the contact
+    threshold; peak vertical GRF (BW); hip, knee and ankle flexion ranges (deg).
+    """
+    names = pred.skeleton.dof_names
+    BW = pred.body_weight
+    wrench = pred.contact.group_wrench(stride.q, stride.controls[pred.contact.name])
+    lead = pred.config.leading
+    other = next(s for s in SIDES if s != lead)
+    x = pred.contact.positions_at(stride.q)  # (3, M, P)
+    frames = [p.frame for p in pred.contact.points]
+    heel = {s: frames.index(f"{s}_heel") for s in SIDES if f"{s}_heel" in frames}
+    half = (stride.t.size - 1) // 2  # the other foot's heel strike: the middle point
+    stride_length = 2 * pred.step_length
+    figures: dict[str, dict[str, float]] = {}
+    if len(heel) == 2:
+        other_step = float(x[0, half, heel[other]] - x[0, 0, heel[lead]])
+        figures["step_length_m"] = {lead: stride_length - other_step, other: other_step}
+    fz = {s: wrench[s]["grf"][2] / BW for s in SIDES}
+    figures["stance_fraction"] = {s: float(np.mean(fz[s][:-1] > CONTACT_THRESHOLD_BW))
+                                  for s in SIDES}
+    figures["peak_vertical_grf_bw"] = {s: float(np.max(fz[s])) for s in SIDES}
+    for joint in ("hip_flexion", "knee_flexion", "ankle_flexion"):
+        rng = {}
+        for s in SIDES:
+            if f"{s}_{joint}" in names:
+                q = np.degrees(stride.q[names.index(f"{s}_{joint}")])
+                rng[s] = float(q.max() - q.min())
+        if len(rng) == 2:
+            figures[f"{joint}_range_deg"] = rng
+    return {k: {**v, "symmetry_index_pct": symmetry_index(v["right"], v["left"])}
+            for k, v in figures.items()}

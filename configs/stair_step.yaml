@@ -1,0 +1,33 @@
+# One step up a stair (rise 0.17 m, one tread per step: going = step length 0.30 m), climbed
+# step over step, 55-DOF digital human. The step ends a tread ahead and a rise higher.
+# Available information: subject, speed and step length, the contact schedule's event
+# fractions (Perry: heel strike 0 %, foot flat 8 %, heel off 31 %, toe off 60 % of the cycle,
+# so each double support is 10 % of the cycle), friction. Everything else is predicted.
+task: walk
+name: stair ascent, rise 0.17 m
+model: ../models/human55.urdf
+subject: {stature: 1.75, mass: 75.0}
+speed: 0.5          # m/s (stair ascent: ~90-100 steps/min)
+step_length: 0.30   # m: the going of the stair
+contact:
+  mu: 0.8
+  heel_points: [heel]
+  forefoot_points: [met1, met5, toe]
+  schedule: {foot_flat: 0.08, heel_off: 0.31, toe_off: 0.60}
+  clearance: 0.015
+  min_foot_distance: 0.05   # m, every left-foot point left of every right-foot point
+ground: {kind: stairs, rise: 0.17}   # m per step
+measure: effort     # integral of sum (tau_i / tau_max_i)^2
+# Physiology (docs/walking.md, "Physiology"): passive joint moments in the equations of
+# motion (Riener & Edrich legs, Anderson & Pandy limit torques, PredSim damping), first-order
+# torque actuators whose excitations the effort counts (t_a = 35 ms), and legs that cannot
+# cross. None of it comes from gait data.
+passive_moments: {scale: 1.0, legs: riener-edrich}
+actuators: {time_constant: 0.035}
+# 12 intervals (44 ms each): the 55-DOF cost per iteration grows with the mesh (docs/walking.md).
+# torque_scale_floor: an unloaded torque (a hanging arm) is scaled by at least 10 % of its limit.
+transcription: {nodes: 12, torque_scale_floor: 0.1}
+# initial_guess: library starts from the nearest solved gait shipped with predyn
+# (predyn/data/gaits, docs/walking.md "Initial guess"); with `predict --cold` or no match it
+# solves the walk on the sagittal model first (a few seconds) and starts from its motion.
+solver: {tolerance: 1.0e-4, max_iterations: 3000, hessian: exact, initial_guess: library}
