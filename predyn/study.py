@@ -20,10 +20,10 @@ from predyn.errors import SolverFailure
 from predyn.solution import Solution
 from predyn.solve import IpoptSolver, SolverResult
 from predyn.solve.stop import STOP
-from predyn.task.guess import interpolated_guess, perturbed_guess
+from predyn.task.guess import GuessProvider, interpolated_guess, perturbed_guess
 from predyn.task.measures import Constant
 from predyn.task.problem import Problem
-from predyn.transcription import NLP, GuessProvider, HermiteSimpson, Transcription
+from predyn.transcription import NLP, HermiteSimpson, Transcription
 
 
 @dataclass

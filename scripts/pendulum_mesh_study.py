@@ -13,7 +13,7 @@ import os
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 from predyn.studies.pendulum import case_config, default_config_dir  # noqa: E402
-from predyn.studies.trajectory import build  # noqa: E402
+from predyn.tasks.trajectory.build import build  # noqa: E402
 
 NODES = (20, 40, 80, 160)
 

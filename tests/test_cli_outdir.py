@@ -66,7 +66,7 @@ def test_bad_out_is_refused_before_any_work(case1, capsys, monkeypatch, out, exp
     def no_work(*args, **kwargs):
         raise AssertionError("the prediction started although --out is unusable")
 
-    monkeypatch.setattr("predyn.studies.trajectory.build", no_work)
+    monkeypatch.setattr("predyn.tasks.trajectory.run.build", no_work)
     err = _one_line(capsys, 2, main(["predict", str(case1), "--out", out]))
     assert "--out" in err and expected in err
 

@@ -46,6 +46,22 @@ def test_predict_case1_writes_outputs(tmp_path, capsys):
      "solver.ipopt.mumps_pivot_orderr", "unknown option"),
     (lambda t: t + "solver:\n  ipopt: {mumps_pivot_order: 9}\n",
      "solver.ipopt.mumps_pivot_order", "out of its range"),
+    # the terms' from_config: keys below the term's section, as written
+    (lambda t: t.replace("measure: torque-square", "measure: {kind: torque-square, "
+                         "joint_weights: {knee: 2}}"), "measure.joint_weights",
+     "model has no joint 'knee'"),
+    (lambda t: t.replace("measure: torque-square", "measure: [{kind: min-max}, {kind: "
+                         "torque-square, joint_weights: {knee: 2}}]"),
+     "measure.1.joint_weights", "model has no joint 'knee'"),
+    (lambda t: t.replace("measure: torque-square", "measure: [{kind: min-max, weight: 2, "
+                         "joint_weights: {pivot: 2}}]"), "measure.0.joint_weights",
+     "unknown key"),
+    (lambda t: t + "forces: [{kind: passive-moments, scale: -1}]\n", "forces.0.scale",
+     "greater than or equal to 0"),
+    (lambda t: t + "forces: [{kind: springs}]\n", "forces.0.kind",
+     "expected 'passive-moments', got 'springs'"),
+    (lambda t: t + "state_responses:\n  - {time: 0.2, q: {knee: 0.1}}\n",
+     "state_responses.0.q", "model has no joint 'knee'"),
 ])
 def test_bad_input_is_one_line_naming_file_and_key_exit_2(tmp_path, capsys, edit, key,
                                                           expected):
@@ -104,3 +120,13 @@ def test_export_of_a_folder_without_prediction_exits_2(tmp_path, capsys):
     assert main(["export", str(tmp_path), "--format", "mot"]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "not a predyn output folder" in err
+
+
+def test_an_identify_file_is_not_a_prediction(capsys):
+    """``identify`` is a task of the table (its files validate like any task file), but
+    ``predyn predict`` names the command that runs it instead of guessing."""
+    path = CONFIGS / "identify" / "pendulum_case1.yaml"
+    assert main(["predict", str(path), "--out", "unused"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and f"{path}: task: expected a prediction (trajectory, walk)" in err
+    assert "`predyn identify`" in err

@@ -275,13 +275,14 @@ def _names_what_was_written(key: str, data: dict) -> bool:
 def _check(path: Path, tmp_path: Path, data: dict | None) -> None:
     """The property: a one-line ConfigError naming the file (and, for a schema error, a key
     as written in the file), or a config that builds."""
-    from predyn.studies import trajectory, walk
+    from predyn.studies import walk
+    from predyn.tasks.trajectory.build import build
 
     try:
         cfg = load_config(path)
         if cfg.task == "trajectory":
-            trajectory.build(cfg, log=None)
-        elif cfg.model == "../models/sagittal.urdf":  # the 55-DOF build takes 0.3 s
+            build(cfg, log=None)
+        elif cfg.task == "walk" and cfg.model == "../models/sagittal.urdf":  # 55 DOF: 0.3 s
             walk.build(cfg, tmp_path, log=None)
     except ConfigError as exc:
         message = str(exc)
@@ -349,10 +350,9 @@ def _bare_numbers(tp, meta=()) -> list:
 def _schema_models():
     from pydantic import BaseModel
 
-    import predyn.config.schemas  # noqa: F401
-    from predyn.config.loader import SCHEMAS
+    from predyn.tasks import TASKS, schema_of
 
-    seen, todo = [], list(SCHEMAS.values())
+    seen, todo = [], [schema_of(name) for name in TASKS]
     while todo:
         cls = todo.pop()
         if cls in seen:
@@ -371,7 +371,7 @@ def _schema_models():
 
 def test_every_number_of_every_schema_is_strict_and_finite():
     """A field added later as a plain ``float`` would take ``yes`` as 1.0: caught here."""
-    from predyn.config.trajectory import Strict
+    from predyn.config.base import Strict
 
     models = _schema_models()
     assert len(models) > 15
@@ -379,4 +379,4 @@ def test_every_number_of_every_schema_is_strict_and_finite():
         assert issubclass(cls, Strict) and cls.model_config["allow_inf_nan"] is False, cls
         for name, field in cls.model_fields.items():
             assert not _bare_numbers(field.annotation, tuple(field.metadata)), \
-                f"{cls.__name__}.{name}: use Real/Count/Flag of predyn.config.trajectory"
+                f"{cls.__name__}.{name}: use Real/Count/Flag of predyn.config.base"

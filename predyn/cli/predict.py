@@ -3,14 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import importlib
 import sys
 from pathlib import Path
 
 from predyn.cli.export import CHOICES as EXPORT_CHOICES
-
-#: task name -> module with ``run(cfg, out, log) -> Solution`` and ``report(solution) -> str``.
-RUNNERS = {"trajectory": "predyn.studies.trajectory", "walk": "predyn.studies.walk"}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -42,8 +38,11 @@ def _run(args: argparse.Namespace) -> int:
     from predyn.config import load_config
     from predyn.errors import OutputError
     from predyn.solve.stop import INTERRUPTED
+    from predyn.tasks import TASKS, runner_of
 
     cfg = load_config(args.config)
+    task = TASKS[cfg.task]
+    module = runner_of(task.name, str(args.config))  # identify files: `predyn identify`
     if args.export:
         from predyn.export.folder import chosen_formats
 
@@ -51,18 +50,14 @@ def _run(args: argparse.Namespace) -> int:
     given = args.out if args.out is not None else Path("out") / args.config.stem
     out = check_out(given, inputs=[args.config])  # '' is refused there, not made '.'
     shown = Path(given)
-    module = importlib.import_module(RUNNERS[cfg.task])
     stamp = run_stamp([args.config], f"predict {args.config} --out {shown}")
     try:
         with OutputFolder(out, stamp) as folder:
             with stop_on_signals() as stop:
-                extra = {"cold": True} if args.cold and cfg.task == "walk" else {}
                 solution = module.run(cfg, folder.work, log=None if args.quiet else sys.stdout,
-                                      **extra)
-                report = getattr(module, "report", None)
-                line = report(solution) if report else default_report(solution)
-                validation = (validation_line(folder.work, shown) if cfg.task == "walk"
-                              else None)
+                                      cold=args.cold)
+                line = module.report(solution)
+                validation = validation_line(folder.work, shown) if task.validated else None
                 html = (write_motion_html(folder.work, shown)
                         if not args.no_html and solution.model_path else None)
                 exported = []
@@ -129,14 +124,3 @@ def write_motion_html(out: Path, shown: Path | None = None) -> str:
     path = export_html(Solution.load(source), out / "motion.html")
     return (f"wrote {shown / path.name} ({path.stat().st_size / 1e6:.2f} MB in "
             f"{time.perf_counter() - t0:.2f} s); play it in a browser or `predyn view {shown}`")
-
-
-def default_report(solution) -> str:
-    s = solution.summary
-    parts = [("converged" if solution.converged else "NOT converged") + f" ({solution.status})",
-             f"{solution.iterations} iterations", f"{solution.solve_time_s:.2f} s solve",
-             f"objective {solution.objective:.6g}", f"T = {solution.final_time:.4g} s"]
-    for key, label in (("eps", "eps"), ("angle_error", "angle"), ("torque_error", "torque")):
-        if key in s:
-            parts.append(f"{label} error {100 * s[key]:.2f} %")
-    return "; ".join(parts)

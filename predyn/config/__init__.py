@@ -1,5 +1,6 @@
-"""Task files (YAML) and their schemas."""
+"""Task files (YAML) and their schemas' shared parts (``predyn.config.base``); which schema
+a file has is ``predyn.tasks.TASKS``'s business."""
 
-from predyn.config.loader import SCHEMAS, config_path, load_config, read_yaml, register_schema
+from predyn.config.loader import config_from_data, config_path, load_config, read_yaml
 
-__all__ = ["SCHEMAS", "config_path", "load_config", "read_yaml", "register_schema"]
+__all__ = ["config_from_data", "config_path", "load_config", "read_yaml"]

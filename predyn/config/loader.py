@@ -1,6 +1,8 @@
 """Reading task files: bytes -> text -> YAML -> a validated config, or one clear line of error.
 
-Every task file has a ``task`` key that selects its schema (see ``SCHEMAS``). Relative paths in
+Every task file has a ``task`` key that selects its schema (a row of ``predyn.tasks.TASKS``,
+a table of names that imports nothing else, so reading it keeps this layer below the tasks).
+Relative paths in
 a config are relative to the config file's folder. This is the only reader of task files:
 whatever goes wrong on the way (a missing, unreadable or special file, text that is not UTF-8,
 YAML that does not parse or nests too deeply, a value the schema refuses) ends as one
@@ -21,9 +23,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from predyn.errors import ConfigError
-
-#: task name -> schema class; filled by the schema modules on import.
-SCHEMAS: dict[str, type[BaseModel]] = {}
+from predyn.tasks import TASKS, schema_of
 
 #: Largest task file read (bytes). Shipped configs are 0.4-1.5 kB; a file this big is not a
 #: task file, and refusing it by its size keeps the error instant.
@@ -54,14 +54,6 @@ _Loader.add_implicit_resolver(
     "tag:yaml.org,2002:float",
     re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
     list("-+0123456789"))
-
-
-def register_schema(task: str):
-    def deco(cls: type[BaseModel]) -> type[BaseModel]:
-        SCHEMAS[task] = cls
-        return cls
-
-    return deco
 
 
 def read_yaml(path: str | Path) -> dict[str, Any]:
@@ -249,15 +241,14 @@ def load_config(path: str | Path) -> BaseModel:
 
 
 def config_from_data(data: dict[str, Any], path: str | Path) -> BaseModel:
-    """Validate the mapping of a task file read from ``path`` (e.g. after overrides)."""
-    import predyn.config.schemas  # noqa: F401  (registers the schemas)
-
+    """Validate the mapping of a task file read from ``path`` (e.g. after overrides); the
+    schema is ``TASKS[data["task"]]``'s."""
     path = Path(path)
     task = data.get("task")
-    if not isinstance(task, str) or task not in SCHEMAS:
-        raise ConfigError(f"expected one of {sorted(SCHEMAS)}, got {task!r}", file=str(path),
+    if not isinstance(task, str) or task not in TASKS:
+        raise ConfigError(f"expected one of {sorted(TASKS)}, got {task!r}", file=str(path),
                           key="task")
-    cfg = validate(data, SCHEMAS[task], str(path))
+    cfg = validate(data, schema_of(task), str(path))
     check = getattr(cfg, "semantic_errors", None)
     if check is not None:
         for key, message in check():

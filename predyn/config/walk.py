@@ -10,17 +10,19 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field, StrictFloat, StrictInt, StrictStr, model_validator
+from pydantic import Field, model_validator
 
-from predyn.config.loader import register_schema
-from predyn.config.trajectory import (
-    MAX_ITERATIONS,
+from predyn.config.base import (
     BoundValue,
     Count,
     Flag,
+    Iterations,
     PositiveFloat,
     Real,
+    SolverConfigBase,
     Strict,
+    Tolerance,
+    TranscriptionConfigBase,
     Weight,
 )
 
@@ -110,8 +112,7 @@ class WalkMeasureConfig(Strict):
     joint_weights: dict[str, Weight] | None = None
 
 
-class WalkTranscriptionConfig(Strict):
-    method: Literal["hermite-simpson"] = "hermite-simpson"
+class WalkTranscriptionConfig(TranscriptionConfigBase):
     nodes: Annotated[Count, Field(ge=4, le=200)] = 20
     #: tau and contact forces at interval midpoints: "linear" (mean of the nodes) or "free"
     midpoint_controls: Literal["free", "linear"] = "free"
@@ -125,11 +126,12 @@ class WalkTranscriptionConfig(Strict):
     torque_scale_floor: Annotated[Real, Field(ge=1e-3, le=1.0)] = 1e-3
 
 
-class WalkSolverConfig(Strict):
-    tolerance: Annotated[Real, Field(gt=0, le=1)] = 1e-6
-    max_iterations: Annotated[Count, Field(ge=1, le=MAX_ITERATIONS)] = 1000
-    hessian: Literal["exact", "limited-memory"] = "exact"
-    progress_every: Annotated[Count, Field(ge=0)] = 10
+class WalkSolverConfig(SolverConfigBase):
+    """The shared solver keys, with a walk's defaults (tolerance 1e-6, at most 1000
+    iterations), and the walk's own."""
+
+    tolerance: Tolerance = 1e-6
+    max_iterations: Iterations = 1000
     #: joint acceleration bound (rad/s^2 and m/s^2), see docs/walking.md
     acceleration_limit: Annotated[Real, Field(gt=0, le=1e6)] = 200.0
     #: "pattern": the kinematic gait pattern; "sagittal": solve the walk on the sagittal
@@ -140,12 +142,8 @@ class WalkSolverConfig(Strict):
     #: restarts from the last iterate when IPOPT's line search fails near a feasible point
     #: (see predyn.study.Study)
     restarts: Annotated[Count, Field(ge=0, le=10)] = 2
-    #: further IPOPT options, passed as they are (``{mumps_pivot_order: 5}``); each is
-    #: checked by IPOPT itself when the config is read
-    ipopt: dict[str, StrictStr | StrictInt | StrictFloat] = {}
 
 
-@register_schema("walk")
 class WalkConfig(Strict):
     task: Literal["walk"]
     name: str | None = None

@@ -15,11 +15,11 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, model_validator
 
-from predyn.config.loader import read_yaml, validate
-from predyn.config.trajectory import PositiveFloat, Strict
+from predyn.config.base import Count, Flag, PositiveFloat, Real, Strict
+from predyn.config.loader import config_from_data, read_yaml
 from predyn.errors import ConfigError
 
-NonNegative = Annotated[float, Field(ge=0)]
+NonNegative = Annotated[Real, Field(ge=0)]
 
 
 class ParametersConfig(Strict):
@@ -105,7 +105,7 @@ class MethodConfig(Strict):
     dq/dp, dtau/dp by finite differences of warm-started inner solves)."""
 
     kind: Literal["nelder-mead", "cma", "gauss-newton"] = "nelder-mead"
-    max_evaluations: Annotated[int, Field(ge=1, le=100000)] = 60
+    max_evaluations: Annotated[Count, Field(ge=1, le=100000)] = 60
     #: stop when eps is below this
     target: NonNegative = 0.0
     #: stop when p moves less than this (nelder-mead simplex size, gauss-newton step)
@@ -115,8 +115,8 @@ class MethodConfig(Strict):
     #: gauss-newton: finite-difference step in p
     fd_step: PositiveFloat = 1e-3
     #: cma: population size (default: CMA-ES's 4 + 3 ln n)
-    popsize: Annotated[int, Field(ge=2)] | None = None
-    seed: Annotated[int, Field(ge=1)] = 1
+    popsize: Annotated[Count, Field(ge=2)] | None = None
+    seed: Annotated[Count, Field(ge=1)] = 1
 
 
 class IdentifyConfig(Strict):
@@ -133,7 +133,7 @@ class IdentifyConfig(Strict):
     #: eps given to an inner solve that failed (10 = 1000 %), so the outer method avoids it
     failure_penalty: PositiveFloat = 10.0
     #: also solve each single term (the vertices of the simplex: the trial-and-error table)
-    baselines: bool = False
+    baselines: Flag = False
 
 
 def load_identify_config(path: str | Path) -> IdentifyConfig:
@@ -143,6 +143,4 @@ def load_identify_config(path: str | Path) -> IdentifyConfig:
     if data.get("task") != "identify":
         raise ConfigError(f"expected 'identify', got {data.get('task')!r}", file=str(path),
                           key="task")
-    cfg = validate(data, IdentifyConfig, str(path))
-    cfg._source = path.resolve()
-    return cfg
+    return config_from_data(data, path)

@@ -26,6 +26,7 @@ from predyn.identification.config import IdentifyConfig, load_identify_config
 from predyn.identification.evaluate import Evaluation, Evaluator
 from predyn.identification.outer import METHODS
 from predyn.identification.parameters import MeasureParameters
+from predyn.tasks import prediction_task
 
 JSON_FILE = "identify.json"
 BEST_DIR = "best"
@@ -61,6 +62,7 @@ def prepare(config: str | Path | IdentifyConfig) -> Setup:
     base_path = (here / cfg.predict).resolve()
     base = config_from_data(apply_overrides(read_yaml(base_path), cfg.set, str(base_path)),
                             base_path)
+    prediction_task(base.task, str(base_path))  # an identify file cannot be the base
     parameters = MeasureParameters.from_config(cfg.parameters)
     parameters.check(file)
     names = model_dof_names(base)

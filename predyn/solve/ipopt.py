@@ -12,6 +12,7 @@ import casadi as ca
 import numpy as np
 
 from predyn.cstreams import captured_fd
+from predyn.errors import ConfigError
 from predyn.solve.progress import Progress
 from predyn.solve.stop import INTERRUPTED, STOP
 from predyn.transcription.base import NLP
@@ -61,6 +62,14 @@ def invalid_ipopt_options(options: dict[str, object]) -> list[tuple[str, str]]:
                 "a value of the wrong type or out of its range"
             bad.append((name, f"IPOPT refused {name}: {value!r} ({why})"))
     return bad
+
+
+def check_ipopt_options(options: dict[str, object], file: str) -> None:
+    """Raise a :class:`ConfigError` at ``solver.ipopt.<name>`` for an option IPOPT refuses."""
+    bad = invalid_ipopt_options(options)
+    if bad:
+        name, message = bad[0]
+        raise ConfigError(message, file=file, key=f"solver.ipopt.{name}")
 
 
 #: IPOPT options of a start from a solution and its multipliers: keep both where they are.

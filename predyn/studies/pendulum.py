@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, TextIO
 
 from predyn.atomic import atomic_write_text
 from predyn.config import load_config
-from predyn.config.trajectory import HorizonConfig, TrajectoryConfig
+from predyn.tasks.trajectory.schema import HorizonConfig, TrajectoryConfig
 
 if TYPE_CHECKING:
     from predyn.solution import Solution
@@ -65,7 +65,7 @@ def run_study(out: Path, cases: tuple[int, ...] = CASES,
     """Run the selected predictions, write ``out/summary.json`` and the figures."""
     # Here, not at the top: the command line reads CASES and MEASURE_NAMES without CasADi.
     from predyn.solve.stop import STOP
-    from predyn.studies.trajectory import build
+    from predyn.tasks.trajectory.build import build
     from predyn.viz.plots import plot_comparison
 
     config_dir = Path(config_dir) if config_dir else default_config_dir()

@@ -21,8 +21,8 @@ from predyn.simulation import ReferenceMotion
 from predyn.solution import Solution
 from predyn.solution.cycle import CYCLE_DIR
 from predyn.study import Study
-from predyn.task.guess import interpolated_guess
-from predyn.transcription import GuessProvider
+from predyn.task.guess import GuessProvider
+from predyn.tasks import point_of
 
 
 @dataclass
@@ -46,25 +46,12 @@ def predict(cfg: BaseModel, out: Path | None = None, start: Solution | None = No
     Without ``start`` this is ``predyn predict``'s run (a walk with ``initial_guess:
     sagittal`` and no ``out`` starts from the kinematic pattern: the stage needs a folder);
     with it the solve starts from ``start`` stretched to this problem's horizon, with IPOPT's
-    warm-start options.
+    warm-start options. The task's point predictor (``predyn.tasks.TASKS``) does the work; a
+    task whose files are not predictions (``identify``) is a :class:`ConfigError` at ``task``.
     """
-    if cfg.task == "walk":
-        return _predict_walk(cfg, out, start, log)
-    from predyn.studies import trajectory
+    from predyn.config.loader import config_path
 
-    t0 = time.perf_counter()
-    prediction = trajectory.build(cfg, log=log)
-    if start is not None:
-        prediction.study = with_scales_of(prediction.study,
-                                          interpolated_guess(prediction.study.problem))
-    solution = prediction.run(keep_failed=out, start=start)
-    solution.summary["wall_time_s"] = time.perf_counter() - t0
-    if out is not None:
-        solution.save(out)
-        from predyn.viz.plots import plot_solution
-
-        plot_solution(solution, prediction.reference, out)
-    return Predicted(solution, reference=prediction.reference)
+    return point_of(cfg.task, str(config_path(cfg)))(cfg, out, start, log)
 
 
 def with_scales_of(study: Study, guess: GuessProvider) -> Study:
@@ -79,8 +66,9 @@ def with_scales_of(study: Study, guess: GuessProvider) -> Study:
     return dataclasses.replace(study, transcription=transcription)
 
 
-def _predict_walk(cfg: BaseModel, out: Path | None, start: Solution | None,
-                  log: TextIO | None) -> Predicted:
+def predict_walk(cfg: BaseModel, out: Path | None = None, start: Solution | None = None,
+                 log: TextIO | None = None) -> Predicted:
+    """:func:`predict` of a ``task: walk`` config (the walk's point predictor in ``TASKS``)."""
     from predyn.studies import walk
     from predyn.studies.walk_guess import kinematic_guess
 

@@ -36,6 +36,7 @@ from predyn.config.loader import config_from_data, read_yaml
 from predyn.config.overrides import apply_overrides
 from predyn.errors import InputError
 from predyn.solution import Solution
+from predyn.tasks import prediction_task
 
 POINTS_DIR = "points"
 MARKER_FILE = "sweep_point.json"
@@ -98,7 +99,8 @@ def plan(config: str | Path, vary: list[tuple[str, list[Any]]], out: str | Path,
     for index, combo in enumerate(itertools.product(*(v for _, v in vary))):
         values = dict(zip(keys, combo, strict=True))
         data = apply_overrides(base, values, file)
-        config_from_data(data, config)  # each point is checked like a task file
+        # each point is checked like a task file, and must be a prediction
+        prediction_task(config_from_data(data, config).task, file)
         points.append(SweepPoint(index, values, data,
                                  Path(out) / POINTS_DIR / point_name(index, values)))
     if continuation is not None:

@@ -45,8 +45,8 @@ from predyn.solution import Solution
 from predyn.solution.cycle import CYCLE_DIR, full_cycle
 from predyn.solution.solution import PASSIVE_EXTRA
 from predyn.solve import IpoptSolver
+from predyn.solve.ipopt import check_ipopt_options
 from predyn.studies import gait_library
-from predyn.studies.trajectory import check_ipopt_options
 from predyn.studies.walk_guess import SIDES, guess_from, kinematic_guess
 from predyn.studies.walk_summary import grf_csv, revolute_dofs, summarize
 from predyn.study import Study

@@ -1,6 +1,12 @@
-"""Tasks: what is known about a motion and what it minimizes (paper secs. 3-4)."""
+"""Tasks: what is known about a motion and what it minimizes (paper secs. 3-4).
 
-from predyn.task.constraints import BoundaryCondition, Constraint, StateResponse
+The registries ``MEASURES``, ``CONSTRAINTS`` and ``FORCE_ELEMENTS`` map a config ``kind`` to
+the class that builds the term (``Class.from_config(cfg, BuildContext)``).
+"""
+
+from predyn.task.constraints import CONSTRAINTS, BoundaryCondition, Constraint, StateResponse
+from predyn.task.context import BuildContext
+from predyn.task.force_elements import FORCE_ELEMENTS
 from predyn.task.forces import ForceElement
 from predyn.task.horizon import Horizon
 from predyn.task.measures import (
@@ -15,6 +21,7 @@ from predyn.task.measures import (
 )
 from predyn.task.problem import Bounds, Problem
 
-__all__ = ["MEASURES", "BoundaryCondition", "Bounds", "Constant", "Constraint",
-           "ExcitationSquare", "ForceElement", "Horizon", "MinMax", "MinimumTime",
-           "PerformanceMeasure", "Problem", "StateResponse", "TorqueSquare", "WeightedSum"]
+__all__ = ["CONSTRAINTS", "FORCE_ELEMENTS", "MEASURES", "BoundaryCondition", "Bounds",
+           "BuildContext", "Constant", "Constraint", "ExcitationSquare", "ForceElement",
+           "Horizon", "MinMax", "MinimumTime", "PerformanceMeasure", "Problem",
+           "StateResponse", "TorqueSquare", "WeightedSum"]

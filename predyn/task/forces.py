@@ -9,19 +9,37 @@ the skeleton (which enters the equations of motion), and path constraints of its
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, ClassVar
 
 import casadi as ca
 import numpy as np
 
+from predyn.config.base import Strict
+
 if TYPE_CHECKING:
+    from predyn.task.context import BuildContext
     from predyn.transcription.base import SymbolicTrajectory
+
+
+class ForceElementConfig(Strict):
+    """The keys of every force element's config section: ``kind``, its name in
+    ``FORCE_ELEMENTS``."""
+
+    kind: str
 
 
 class ForceElement(ABC):
     """Unknown forces acting on the skeleton, with the constraints that make them physical."""
 
     name: str = "force"
+
+    #: The element's config section (a registered element defines its own).
+    Config: ClassVar[type[ForceElementConfig]]
+
+    @classmethod
+    def from_config(cls, cfg: ForceElementConfig, context: BuildContext) -> ForceElement:
+        """The element its config section describes, checked against the model."""
+        raise NotImplementedError(f"{cls.__name__} is not built from a config")
 
     @property
     @abstractmethod

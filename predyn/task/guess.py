@@ -1,11 +1,18 @@
-"""Deterministic initial guesses built from the available information alone."""
+"""Initial guesses: what one is (:data:`GuessProvider`), and the deterministic ones built
+from the available information alone."""
 
 from __future__ import annotations
+
+from collections.abc import Callable
 
 import numpy as np
 
 from predyn.task.problem import Problem
-from predyn.transcription.base import GuessProvider
+
+#: An initial guess: times (s) -> {"q": (nq, M), "v": ..., "a": ..., "tau": ..., <control>: ...}
+#: (SI units, one column per time). Transcriptions start from one; a solution resampled
+#: (``Solution.resampled_guess``) is one.
+GuessProvider = Callable[[np.ndarray], dict[str, np.ndarray]]
 
 
 def interpolated_guess(problem: Problem) -> GuessProvider:

@@ -12,15 +12,18 @@ no unknowns of its own.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Annotated, Literal
 
 import casadi as ca
 import numpy as np
+from pydantic import Field
 
-from predyn.skeleton.passive import PassiveMomentModel
-from predyn.task.forces import ForceElement
+from predyn.config.base import Real
+from predyn.skeleton.passive import PassiveMomentModel, human55_passive_joints
+from predyn.task.forces import ForceElement, ForceElementConfig
 
 if TYPE_CHECKING:
+    from predyn.task.context import BuildContext
     from predyn.transcription.base import SymbolicTrajectory
 
 
@@ -29,8 +32,23 @@ class PassiveMoments(ForceElement):
 
     name = "passive"
 
+    class Config(ForceElementConfig):
+        """``{kind: passive-moments, scale: 1.0}``: the published passive moment of every
+        actuated DOF by its name (human55's names; any other DOF gets PredSim's default
+        damping, 0.1 N m s/rad), times ``scale``."""
+
+        kind: Literal["passive-moments"]
+        #: factor on every published coefficient (1: as published; 0: no passive moments)
+        scale: Annotated[Real, Field(ge=0.0, le=10.0)] = 1.0
+
     def __init__(self, model: PassiveMomentModel):
         self.model = model
+
+    @classmethod
+    def from_config(cls, cfg: Config, context: BuildContext) -> PassiveMoments:
+        return cls(PassiveMomentModel(context.dof_names,
+                                      human55_passive_joints(context.actuated_names),
+                                      scale=cfg.scale))
 
     @property
     def n_controls(self) -> int:

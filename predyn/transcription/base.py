@@ -15,8 +15,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-#: An initial guess: times (s) -> {"q": (nq, M), "v": ..., "a": ..., "tau": ..., <control>: ...}
-GuessProvider = Callable[[np.ndarray], dict[str, np.ndarray]]
+from predyn.task.guess import GuessProvider
 
 
 class SymbolicTrajectory(ABC):

@@ -24,8 +24,9 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
+from predyn.task.guess import GuessProvider
 from predyn.task.problem import Problem
-from predyn.transcription.base import NLP, GuessProvider, SymbolicTrajectory, Transcription
+from predyn.transcription.base import NLP, SymbolicTrajectory, Transcription
 
 #: 3-point Gauss-Legendre rule on [0, 1]: (abscissa, weight).
 _GAUSS3 = ((0.5 - np.sqrt(15) / 10, 5 / 18), (0.5, 8 / 18), (0.5 + np.sqrt(15) / 10, 5 / 18))

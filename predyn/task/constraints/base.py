@@ -3,12 +3,40 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, ClassVar, Literal
 
 import numpy as np
+from pydantic import model_validator
+
+from predyn.config.base import JointValue, Strict
 
 if TYPE_CHECKING:
+    from predyn.task.context import BuildContext
     from predyn.transcription.base import SymbolicTrajectory
+
+#: Joint values in a config: a list (one per DOF), a mapping joint name -> value, or
+#: "reference" (the task's reference motion at that time, ``BuildContext.known_state``).
+Values = list[JointValue] | dict[str, JointValue] | Literal["reference"]
+
+
+class ConstraintConfig(Strict):
+    """The keys of every constraint's config section: ``kind``, its name in ``CONSTRAINTS``
+    (a section of one kind, such as ``boundary_conditions``, gives it by default)."""
+
+    kind: str
+
+
+class KnownStateConfig(ConstraintConfig):
+    """q and/or v known at one time (at least one of them)."""
+
+    q: Values | None = None
+    v: Values | None = None
+
+    @model_validator(mode="after")
+    def _something_known(self) -> KnownStateConfig:
+        if self.q is None and self.v is None:
+            raise ValueError("q or v (or both)")
+        return self
 
 
 class Constraint(ABC):
@@ -19,6 +47,14 @@ class Constraint(ABC):
     """
 
     name: str = "constraint"
+
+    #: The constraint's config section (a registered constraint defines its own).
+    Config: ClassVar[type[ConstraintConfig]]
+
+    @classmethod
+    def from_config(cls, cfg: ConstraintConfig, context: BuildContext) -> Constraint:
+        """The constraint its config section describes, checked against the model."""
+        raise NotImplementedError(f"{cls.__name__} is not built from a config")
 
     @abstractmethod
     def impose(self, traj: SymbolicTrajectory) -> None:

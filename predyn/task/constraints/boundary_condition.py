@@ -6,9 +6,10 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from predyn.task.constraints.base import Constraint, impose_state_values
+from predyn.task.constraints.base import Constraint, KnownStateConfig, impose_state_values
 
 if TYPE_CHECKING:
+    from predyn.task.context import BuildContext
     from predyn.transcription.base import SymbolicTrajectory
 
 
@@ -19,6 +20,19 @@ class BoundaryCondition(Constraint):
     """
 
     name = "boundary_condition"
+
+    class Config(KnownStateConfig):
+        """``{at: start, q: [0.0], v: reference}`` (an entry of ``boundary_conditions``)."""
+
+        kind: Literal["boundary-condition"] = "boundary-condition"
+        at: Literal["start", "end"]
+
+    @classmethod
+    def from_config(cls, cfg: Config, context: BuildContext) -> BoundaryCondition:
+        """q_b, v_b from the config's values (``reference``: the known state at t_b)."""
+        t = 0.0 if cfg.at == "start" else context.final_time
+        return cls(cfg.at, q=context.joint_values(cfg.q, "q", t, "q"),
+                   v=context.joint_values(cfg.v, "v", t, "v"))
 
     def __init__(self, at: Literal["start", "end"], q: object = None, v: object = None):
         if at not in ("start", "end"):

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Annotated, Literal
 
 import numpy as np
+from pydantic import Field
 
-from predyn.task.constraints.base import Constraint, impose_state_values
+from predyn.config.base import Real
+from predyn.task.constraints.base import Constraint, KnownStateConfig, impose_state_values
 
 if TYPE_CHECKING:
+    from predyn.task.context import BuildContext
     from predyn.transcription.base import SymbolicTrajectory
 
 
@@ -20,6 +23,18 @@ class StateResponse(Constraint):
     """
 
     name = "state_response"
+
+    class Config(KnownStateConfig):
+        """``{time: 0.76, q: reference}`` (an entry of ``state_responses``; time in s)."""
+
+        kind: Literal["state-response"] = "state-response"
+        time: Annotated[Real, Field(ge=0)]
+
+    @classmethod
+    def from_config(cls, cfg: Config, context: BuildContext) -> StateResponse:
+        """q_j, v_j from the config's values (``reference``: the known state at t_j)."""
+        return cls(cfg.time, q=context.joint_values(cfg.q, "q", cfg.time, "q"),
+                   v=context.joint_values(cfg.v, "v", cfg.time, "v"))
 
     def __init__(self, time: float, q: object = None, v: object = None):
         self.time = float(time)

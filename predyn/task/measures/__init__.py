@@ -1,19 +1,26 @@
-"""Performance measures (paper sec. 3, eqs. 5, 17-20)."""
+"""Performance measures (paper sec. 3, eqs. 5, 17-20).
 
-from predyn.task.measures.base import PerformanceMeasure, WeightedSum
+``MEASURES`` is the registry: config ``kind`` -> measure class. A measure is one module here
+(the class with its ``Config`` and ``from_config``) plus one line below; the trajectory
+schema's ``measure`` accepts every registered kind, and ``tests/test_task_contract.py``
+checks every registered measure.
+"""
+
+from predyn.task.measures.base import MeasureConfig, PerformanceMeasure, WeightedSum
 from predyn.task.measures.constant import Constant
 from predyn.task.measures.excitation_square import ExcitationSquare
 from predyn.task.measures.min_max import MinMax
 from predyn.task.measures.minimum_time import MinimumTime
 from predyn.task.measures.torque_square import TorqueSquare
 
-#: Config names of the measures.
+#: Config kind -> measure (each class's ``Config.kind`` is its key).
 MEASURES: dict[str, type[PerformanceMeasure]] = {
     "torque-square": TorqueSquare,
     "min-max": MinMax,
     "min-time": MinimumTime,
     "constant": Constant,
+    "excitation-square": ExcitationSquare,
 }
 
-__all__ = ["MEASURES", "Constant", "ExcitationSquare", "MinMax", "MinimumTime",
-           "PerformanceMeasure", "TorqueSquare", "WeightedSum"]
+__all__ = ["MEASURES", "Constant", "ExcitationSquare", "MeasureConfig", "MinMax",
+           "MinimumTime", "PerformanceMeasure", "TorqueSquare", "WeightedSum"]

@@ -7,12 +7,23 @@ compose: ``2.0 * TorqueSquare() + MinimumTime()`` is a :class:`WeightedSum`.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, ClassVar
 
 import casadi as ca
 
+from predyn.config.base import Strict, Weight
+
 if TYPE_CHECKING:
+    from predyn.task.context import BuildContext
     from predyn.transcription.base import SymbolicTrajectory
+
+
+class MeasureConfig(Strict):
+    """The keys of every measure's config section: ``kind`` (its name in ``MEASURES``) and
+    ``weight`` (w_i >= 0 of the term in a weighted sum, see :class:`WeightedSum`)."""
+
+    kind: str
+    weight: Weight = 1.0
 
 
 class PerformanceMeasure(ABC):
@@ -23,6 +34,15 @@ class PerformanceMeasure(ABC):
 
     #: True when the measure needs the final time T as an unknown (minimum time).
     needs_free_time: bool = False
+
+    #: The measure's config section (a registered measure defines its own, with ``kind``).
+    Config: ClassVar[type[MeasureConfig]]
+
+    @classmethod
+    def from_config(cls, cfg: MeasureConfig, context: BuildContext) -> PerformanceMeasure:
+        """The measure its config section describes (without the weight, which the caller's
+        :class:`WeightedSum` applies). Default: the class without arguments."""
+        return cls()
 
     @abstractmethod
     def expression(self, traj: SymbolicTrajectory) -> ca.MX:

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import casadi as ca
 
-from predyn.task.measures.base import PerformanceMeasure
+from predyn.task.measures.base import MeasureConfig, PerformanceMeasure
 
 if TYPE_CHECKING:
     from predyn.transcription.base import SymbolicTrajectory
@@ -20,6 +20,11 @@ class Constant(PerformanceMeasure):
     """
 
     name = "constant"
+
+    class Config(MeasureConfig):
+        """``{kind: constant}``."""
+
+        kind: Literal["constant"]
 
     def __init__(self, value: float = 0.0):
         self.value = float(value)

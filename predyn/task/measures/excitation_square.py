@@ -3,14 +3,18 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Annotated, Literal
 
 import casadi as ca
 import numpy as np
+from pydantic import Field
 
+from predyn.config.base import Real, Weight
+from predyn.task.measures.base import MeasureConfig
 from predyn.task.measures.torque_square import TorqueSquare
 
 if TYPE_CHECKING:
+    from predyn.task.context import BuildContext
     from predyn.transcription.base import SymbolicTrajectory
 
 #: Activation time constant of PredSim's torque actuators (s).
@@ -35,6 +39,15 @@ class ExcitationSquare(TorqueSquare):
     torque-square (effort) measure.
     """
 
+    class Config(MeasureConfig):
+        """``{kind: excitation-square, joint_weights: {...}, time_constant: 0.035}``."""
+
+        kind: Literal["excitation-square"]
+        #: p_i by joint name (others 1)
+        joint_weights: dict[str, Weight] | None = None
+        #: activation time constant t_a (s; 0: the normalized torque-square)
+        time_constant: Annotated[Real, Field(ge=0.0, le=0.2)] = DEFAULT_TIME_CONSTANT
+
     def __init__(self, weights: Sequence[float] | np.ndarray | None = None,
                  time_constant: float = DEFAULT_TIME_CONSTANT):
         super().__init__(weights=weights, normalize=True)
@@ -42,6 +55,11 @@ class ExcitationSquare(TorqueSquare):
             raise ValueError(f"actuator time constant must be finite and >= 0 s, got "
                              f"{time_constant}")
         self.time_constant = float(time_constant)
+
+    @classmethod
+    def from_config(cls, cfg: Config, context: BuildContext) -> ExcitationSquare:
+        return cls(weights=context.joint_vector(cfg.joint_weights, "joint_weights"),
+                   time_constant=cfg.time_constant)
 
     @property
     def name(self) -> str:  # type: ignore[override]

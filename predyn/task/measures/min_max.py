@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import casadi as ca
 import numpy as np
 
-from predyn.task.measures.base import PerformanceMeasure
+from predyn.config.base import Flag
+from predyn.task.measures.base import MeasureConfig, PerformanceMeasure
 
 if TYPE_CHECKING:
+    from predyn.task.context import BuildContext
     from predyn.transcription.base import SymbolicTrajectory
 
 
@@ -23,8 +25,19 @@ class MinMax(PerformanceMeasure):
 
     name = "min-max"
 
+    class Config(MeasureConfig):
+        """``{kind: min-max, normalize: false}``."""
+
+        kind: Literal["min-max"]
+        #: divide torques by their limits (dimensionless)
+        normalize: Flag = False
+
     def __init__(self, normalize: bool = False):
         self.normalize = normalize
+
+    @classmethod
+    def from_config(cls, cfg: Config, context: BuildContext) -> MinMax:
+        return cls(normalize=cfg.normalize)
 
     def expression(self, traj: SymbolicTrajectory) -> ca.MX:
         scale = float(np.max(traj.tau_scale))

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import casadi as ca
 
-from predyn.task.measures.base import PerformanceMeasure
+from predyn.task.measures.base import MeasureConfig, PerformanceMeasure
 
 if TYPE_CHECKING:
     from predyn.transcription.base import SymbolicTrajectory
@@ -17,6 +17,11 @@ class MinimumTime(PerformanceMeasure):
 
     name = "min-time"
     needs_free_time = True
+
+    class Config(MeasureConfig):
+        """``{kind: min-time}`` (the horizon must be ``free: true``)."""
+
+        kind: Literal["min-time"]
 
     def expression(self, traj: SymbolicTrajectory) -> ca.MX:
         return traj.final_time

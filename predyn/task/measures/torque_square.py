@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import casadi as ca
 import numpy as np
 
-from predyn.task.measures.base import PerformanceMeasure
+from predyn.config.base import Flag, Weight
+from predyn.task.measures.base import MeasureConfig, PerformanceMeasure
 
 if TYPE_CHECKING:
+    from predyn.task.context import BuildContext
     from predyn.transcription.base import SymbolicTrajectory
 
 
@@ -23,12 +25,27 @@ class TorqueSquare(PerformanceMeasure):
     The integral uses the transcription's quadrature (Simpson for Hermite-Simpson).
     """
 
+    class Config(MeasureConfig):
+        """``{kind: torque-square, joint_weights: {pivot: 2.0}, normalize: false}``."""
+
+        kind: Literal["torque-square"]
+        #: p_i of eq. 5 by joint name (others 1)
+        joint_weights: dict[str, Weight] | None = None
+        #: divide torques by their limits (dimensionless effort)
+        normalize: Flag = False
+
     def __init__(self, weights: Sequence[float] | np.ndarray | None = None,
                  normalize: bool = False):
         self.weights = None if weights is None else np.asarray(weights, dtype=float)
         if self.weights is not None and np.any(self.weights < 0):
             raise ValueError("torque-square weights must be >= 0")
         self.normalize = normalize
+
+    @classmethod
+    def from_config(cls, cfg: Config, context: BuildContext) -> TorqueSquare:
+        """p_i from ``joint_weights`` by DOF name (an unknown name is an error there)."""
+        return cls(weights=context.joint_vector(cfg.joint_weights, "joint_weights"),
+                   normalize=cfg.normalize)
 
     @property
     def name(self) -> str:  # type: ignore[override]

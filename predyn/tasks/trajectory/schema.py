@@ -1,62 +1,45 @@
 """Schema of a generic prediction (``task: trajectory``): any skeleton, boundary conditions,
-state responses, bounds, a performance measure. The pendulum study's configs use it."""
+state responses, bounds, force elements, a performance measure. The pendulum study's configs
+use it.
+
+The sections of the terms come from the registries of ``predyn.task``: ``measure`` accepts
+every kind of ``MEASURES`` (by name, one mapping, or a list of mappings with weights),
+``forces`` every kind of ``FORCE_ELEMENTS``, and ``boundary_conditions`` and
+``state_responses`` are lists of their constraints' ``Config``.
+"""
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import (
-    BaseModel,
-    ConfigDict,
-    Field,
-    PrivateAttr,
-    StrictBool,
-    StrictFloat,
-    StrictInt,
-    StrictStr,
-    field_validator,
-    model_validator,
+from pydantic import Field, field_validator, model_validator
+
+from predyn.config.base import (
+    BoundValue,
+    Count,
+    Duration,
+    Flag,
+    Real,
+    SolverConfigBase,
+    Strict,
+    TranscriptionConfigBase,
+    tagged_union,
 )
+from predyn.task.constraints import CONSTRAINTS
+from predyn.task.force_elements import FORCE_ELEMENTS
+from predyn.task.measures import MEASURES, MeasureConfig
 
-from predyn.config.loader import register_schema
-
-# The numbers of every schema: strict (YAML's ``yes`` is a boolean, not 1.0; ``"3"`` is text),
-# finite (the ``Strict`` base refuses .inf and .nan everywhere, lists and mappings included).
-#: A real number; YAML integers are accepted.
-Real = StrictFloat
-#: A whole number.
-Count = StrictInt
-#: A boolean; YAML's true/false/yes/no, not 0 or 1.
-Flag = StrictBool
-PositiveFloat = Annotated[Real, Field(gt=0)]
-#: Longest horizon of a prediction (s). Human motions are predicted over seconds (a step
-#: 0.5 s, the paper's pendulum 1.79 s); far beyond, the reference simulation alone takes
-#: minutes (measured: T = 100 s, 1e4 N m at 1e3 rad/s: 65 s; at T = 20 s and the bounds
-#: below at most ~5 s).
-MAX_FINAL_TIME = 20.0
-Duration = Annotated[Real, Field(gt=0, le=MAX_FINAL_TIME)]
-#: Most IPOPT iterations a config may ask for (IPOPT's own counter is a C int).
-MAX_ITERATIONS = 100_000
-#: Largest weight of a measure or penalty: beyond it the scaled NLP overflows (inf/NaN in
-#: IPOPT) instead of saying anything about the motion.
-MAX_WEIGHT = 1e6
-Weight = Annotated[Real, Field(ge=0, le=MAX_WEIGHT)]
-#: A joint position or velocity (rad, m, rad/s, m/s): human joints stay far inside.
-JointValue = Annotated[Real, Field(ge=-1e3, le=1e3)]
-#: A bound on a joint quantity (rad ... N m): +-1e6 is "unbounded" for a human.
-BoundValue = Annotated[Real, Field(ge=-1e6, le=1e6)]
-#: Joint values: a list (one per DOF), a mapping joint name -> value, or "reference" (take them
-#: from the reference motion at that time).
-Values = list[JointValue] | dict[str, JointValue] | Literal["reference"]
-
-
-class Strict(BaseModel):
-    """Unknown keys are errors; numbers are finite; values are immutable; ``_source`` is the
-    file read."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
-    _source: Path | None = PrivateAttr(default=None)
+#: A measure's name alone (``measure: torque-square``): that measure with its defaults.
+MeasureName = Literal[tuple(MEASURES)]  # type: ignore[valid-type]
+#: One measure's section: ``kind`` picks its ``Config`` in ``MEASURES``.
+MeasureSpec = tagged_union(m.Config for m in MEASURES.values())
+#: One force element's section: ``kind`` picks its ``Config`` in ``FORCE_ELEMENTS``.
+ForceSpec = tagged_union(f.Config for f in FORCE_ELEMENTS.values())
+#: The constraint kind of each list section of the file.
+CONSTRAINT_SECTIONS = {"boundary_conditions": "boundary-condition",
+                       "state_responses": "state-response"}
+BoundaryConditionConfig = CONSTRAINTS["boundary-condition"].Config
+StateResponseConfig = CONSTRAINTS["state-response"].Config
 
 
 class HorizonConfig(Strict):
@@ -81,36 +64,6 @@ class HorizonConfig(Strict):
                              f"of a free final time), got lower = {lo:g}, final_time = "
                              f"{self.final_time:g}, upper = {hi:g}")
         return self
-
-
-class MeasureConfig(Strict):
-    kind: Literal["torque-square", "min-max", "min-time", "constant"]
-    weight: Weight = 1.0
-    #: torque-square only: p_i of eq. 5 by joint name (others 1).
-    joint_weights: dict[str, Weight] | None = None
-    #: divide torques by their limits (dimensionless effort).
-    normalize: Flag = False
-
-
-class KnownState(Strict):
-    """q and/or v known at one time (at least one of them)."""
-
-    q: Values | None = None
-    v: Values | None = None
-
-    @model_validator(mode="after")
-    def _something_known(self) -> KnownState:
-        if self.q is None and self.v is None:
-            raise ValueError("q or v (or both)")
-        return self
-
-
-class BoundaryConditionConfig(KnownState):
-    at: Literal["start", "end"]
-
-
-class StateResponseConfig(KnownState):
-    time: Annotated[Real, Field(ge=0)]
 
 
 class SineTorque(Strict):
@@ -144,36 +97,33 @@ class BoundsConfig(Strict):
         return value
 
 
-class TranscriptionConfig(Strict):
-    method: Literal["hermite-simpson"] = "hermite-simpson"
+class TranscriptionConfig(TranscriptionConfigBase):
     nodes: Annotated[Count, Field(ge=2, le=2000)] = 40
 
 
-class SolverConfig(Strict):
-    tolerance: Annotated[Real, Field(gt=0, le=1)] = 1e-8
-    max_iterations: Annotated[Count, Field(ge=1, le=MAX_ITERATIONS)] = 3000
-    hessian: Literal["exact", "limited-memory"] = "exact"
+class SolverConfig(SolverConfigBase):
+    """The shared solver keys (tolerance 1e-8, at most 3000 iterations) and this task's."""
+
+    #: solve the constant-measure problem first and start from its solution (sec. 4.1)
     feasibility_first: Flag = False
+    #: extra deterministic starts; the best converged one wins
     multistart: Annotated[Count, Field(ge=0, le=50)] = 0
-    progress_every: Annotated[Count, Field(ge=0)] = 10
-    #: further IPOPT options, passed as they are (``{mumps_pivot_order: 5}``); each is
-    #: checked by IPOPT itself when the config is read
-    ipopt: dict[str, StrictStr | StrictInt | StrictFloat] = {}
 
 
-@register_schema("trajectory")
 class TrajectoryConfig(Strict):
     task: Literal["trajectory"]
     name: str | None = None
     model: str
     root: Literal["fixed", "free-flyer"] = "fixed"
     horizon: HorizonConfig
-    measure: Literal["torque-square", "min-max", "min-time", "constant"] | MeasureConfig | \
-        Annotated[list[MeasureConfig], Field(min_length=1)] = "torque-square"
+    measure: MeasureName | MeasureSpec | Annotated[list[MeasureSpec], Field(min_length=1)] = \
+        "torque-square"
     boundary_conditions: list[BoundaryConditionConfig] = []
     state_responses: list[StateResponseConfig] = []
     reference: ReferenceConfig | None = None
     bounds: BoundsConfig = BoundsConfig()
+    #: force elements besides the joint torques (``[{kind: passive-moments}]``)
+    forces: list[ForceSpec] = []
     transcription: TranscriptionConfig = TranscriptionConfig()
     solver: SolverConfig = SolverConfig()
 
@@ -193,8 +143,9 @@ class TrajectoryConfig(Strict):
         return errors
 
     def measures(self) -> list[MeasureConfig]:
+        """The measure's sections as a list (a name alone is that measure's defaults)."""
         if isinstance(self.measure, str):
-            return [MeasureConfig(kind=self.measure)]
+            return [MEASURES[self.measure].Config(kind=self.measure)]
         if isinstance(self.measure, MeasureConfig):
             return [self.measure]
         return list(self.measure)

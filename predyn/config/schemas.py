@@ -1,4 +1,0 @@
-"""Imports every schema module so that each registers its ``task`` name."""
-
-import predyn.config.trajectory  # noqa: F401
-import predyn.config.walk  # noqa: F401
