@@ -142,7 +142,7 @@ def test_forces_and_torques_are_cyclic(result) -> None:
     pred, step, _, out = result
     sol = Solution.load(out)
     mirror = pred.symmetry
-    assert np.allclose(sol.tau[:, -1], mirror.tau_mirror @ sol.tau[:, 0], atol=1e-6)
+    assert np.allclose(sol.tau[:, -1], mirror.tau_map @ sol.tau[:, 0], atol=1e-6)
     u = sol.controls[pred.contact.name]
     P = pred.contact.mirror_matrix()
     assert np.allclose(u[:, -1], P @ u[:, 0], atol=1e-4)  # N

@@ -21,8 +21,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
-from predyn.config.loader import register_schema
-from predyn.config.trajectory import Real
+from predyn.config.base import Real
 from predyn.config.walk import WalkConfig, WalkTranscriptionConfig
 
 
@@ -31,7 +30,6 @@ class StrideTranscriptionConfig(WalkTranscriptionConfig):
     nodes: Annotated[int, Field(ge=8, le=400, strict=True)] = 24
 
 
-@register_schema("stride")
 class StrideConfig(WalkConfig):
     task: Literal["stride"]  # type: ignore[assignment]
     #: factor (0, 1] on the torque limit of each named actuated DOF

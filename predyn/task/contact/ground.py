@@ -154,8 +154,9 @@ class Stairs(Ground):
 
     def envelope(self, x: Any, y: Any) -> Any:
         w = self.edge / 10.0
-        exp = ca.exp if isinstance(x, (ca.SX, ca.MX)) else np.exp
-        steps = [1.0 / (1.0 + exp(-(x - xk + self.edge) / w)) for xk in self.nosings()]
+        # the logistic function as 1/2 (1 + tanh(z / 2)): no overflow far from an edge
+        tanh = ca.tanh if isinstance(x, (ca.SX, ca.MX)) else np.tanh
+        steps = [0.5 * (1.0 + tanh((x - xk + self.edge) / (2 * w))) for xk in self.nosings()]
         return self.level + self.rise * sum(steps) + 0.0 * y
 
     @property
