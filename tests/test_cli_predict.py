@@ -128,5 +128,6 @@ def test_an_identify_file_is_not_a_prediction(capsys):
     path = CONFIGS / "identify" / "pendulum_case1.yaml"
     assert main(["predict", str(path), "--out", "unused"]) == 2
     err = capsys.readouterr().err.strip()
-    assert "\n" not in err and f"{path}: task: expected a prediction (trajectory, walk, stride)" in err
+    assert "\n" not in err
+    assert f"{path}: task: expected a prediction (trajectory, walk, stride)" in err
     assert "`predyn identify`" in err
