@@ -1,28 +1,46 @@
-"""Benchmark of the walk prediction: cold run, repeated run, warm-started re-solve, mesh sweep.
+"""Benchmark of the walk prediction: iterations, factorizations, where the time goes.
 
 Usage::
 
-    OMP_NUM_THREADS=1 python scripts/bench_walk.py [--nodes 10 20 40] [--full55] [--max-iter N]
+    OMP_NUM_THREADS=1 python scripts/bench_walk.py [--configs configs/walk.yaml ...]
+        [--meshes default,2x,50] [--starts cold,library,multipliers] [--nearby-speed 1.4]
+        [--max-iter N] [--timeout S]
 
-* cold: ``predyn predict configs/walk_sagittal.yaml`` in a fresh process (wall time, s);
-* repeat: the same solve again in this process (no compiled-code cache is used by the walk, so
-  "warm cache" = a second identical run);
-* warm start: the speed changed by +0.05 m/s (step length kept), started from the previous
-  solution stretched to the new step time (``Solution.resampled_guess``, ``Study.solve(...,
-  warm_start=True)``);
-* mesh sweep: the sagittal walk with 10/20/40 intervals (variables, iterations, solve time);
-* ``--full55``: the 55-DOF walk exactly as the README runs it (``predyn predict
-  configs/walk.yaml`` in a fresh process: sagittal stage, then the 55-DOF solve), then a
-  warm-started 55-DOF re-solve at +0.05 m/s from its solution.
+Each run is a fresh process (``--child``), one at a time. Per config, mesh and start:
 
-Peak memory is the largest resident set of the child processes so far (``ru_maxrss``).
+* ``cold``: as ``predyn predict CONFIG --cold`` (``predyn.studies.walk.run``, without writing
+  the output folder): a 55-DOF config first solves the sagittal stage and starts from its
+  motion (the stage's iterations are reported apart), a config without a library start (the
+  sagittal one) starts from the kinematic pattern;
+* ``library``: as ``predyn predict CONFIG``: the nearest shipped library gait, its
+  multipliers and its NLP's scales (the library branch of ``predyn.studies.walk.run``,
+  without writing the output folder);
+* ``multipliers``: a nearby task (the config at ``--nearby-speed``, step length kept) from
+  the library gait, scaled from the entry's ``scales/``, twice: with the entry's multipliers
+  (``+mult``) and without them (``-mult``), the second being the reference of the first;
 
-Prints a table and, last, one JSON line with every figure.
+a start the config has no library entry for is reported as not run. Meshes: ``default``
+(the config's intervals), ``2x`` (twice as many) or a number of intervals.
+
+Figures per run (of the last solve of the run; the sagittal stage of a cold 55-DOF run is
+reported apart): IPOPT iterations; numerical factorizations of the KKT system in all and
+per iteration, counted in IPOPT's own log written at ``file_print_level`` 7 ("Calling
+MUMPS-2 for numerical factorization", every numerical factorization, the least-squares
+multiplier estimate and a restoration phase included; ``predyn.solve.stats``); iterations
+whose Hessian IPOPT perturbed (δ_w > 0, from CasADi's ``stats()["iterations"]``); the wall
+time of IPOPT's ``LinearSystemFactorization`` (timing statistics) per factorization; the
+wall time of the NLP functions (CasADi's ``t_wall_nlp_*``); IPOPT's solve time; the process's
+wall time (interpreter start to exit: imports, model, transcription, solve, post-processing)
+and its peak resident set (``ru_maxrss`` of the child itself).
+
+Ratios against a reference of the same run: ``library`` / ``cold`` and ``+mult`` / ``-mult``
+(iterations and wall). Prints a table and, last, one JSON line with every figure.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import resource
@@ -39,136 +57,237 @@ sys.path.insert(0, str(ROOT))
 
 import yaml  # noqa: E402
 
-from predyn.config import load_config  # noqa: E402
-from predyn.studies import walk  # noqa: E402
+STARTS = ("cold", "library", "multipliers")
 
 
-def _config(base: Path, tmp: Path, **changes: object) -> Path:
+def mesh_nodes(token: str, default: int) -> int:
+    """Intervals of a ``--meshes`` token: ``default``, ``<k>x`` (k times the default) or a
+    number."""
+    token = token.strip()
+    if token == "default":
+        return default
+    if token.endswith("x"):
+        return int(round(float(token[:-1]) * default))
+    return int(token)
+
+
+def write_config(base: Path, path: Path, **changes: object) -> Path:
+    """``base`` with ``section.field`` entries replaced (model path made absolute), silent."""
     data = yaml.safe_load(base.read_text())
     model = data.get("model")
     if isinstance(model, str):
         data["model"] = str((base.parent / model).resolve())
     for key, value in changes.items():
-        section, _, field = key.partition(".")
-        if field:
-            data.setdefault(section, {})[field] = value
+        section, _, name = key.partition(".")
+        if name:
+            data.setdefault(section, {})[name] = value
         else:
             data[section] = value
     data.setdefault("solver", {})["progress_every"] = 0
-    path = tmp / f"bench_{abs(hash(json.dumps(changes, sort_keys=True)))}.yaml"
     path.write_text(yaml.safe_dump(data))
     return path
 
 
-def _solve(path: Path, out: Path, guess_from=None):  # noqa: ANN001
+# -- the child: one run -------------------------------------------------------------------
+def child(spec: dict) -> dict:
+    """One run in this process (see the module docstring); returns its figures."""
+    from predyn.config import load_config
+    from predyn.solve import IpoptSolver
+    from predyn.solve.stats import log_options, summarize
+    from predyn.studies import gait_library, walk
+
     t0 = time.perf_counter()
-    cfg = load_config(path)
+    logdir = Path(spec["logdir"])
+    records: list[dict] = []
+    plain_solve = IpoptSolver.solve
+
+    def solve(self, nlp, lam_x0=None, lam_g0=None):  # noqa: ANN001, ANN202
+        path = logdir / f"ipopt_{len(records)}.txt"
+        extra = log_options(path) if spec.get("log", True) else {}
+        logged = dataclasses.replace(self, options={**self.options, **extra})
+        res = plain_solve(logged, nlp, lam_x0, lam_g0)
+        text = path.read_text(errors="replace") if path.is_file() else None
+        rec = summarize(text, res.stats, res.iterations)
+        rec.update(n_variables=int(nlp.x.shape[0]), n_constraints=int(nlp.g.shape[0]),
+                   status=res.status, success=res.success, solve_s=res.solve_time_s,
+                   multipliers=lam_x0 is not None)
+        records.append(rec)
+        return res
+
+    IpoptSolver.solve = solve
+    cfg = load_config(Path(spec["config"]))
+    out = Path(spec["out"])
+    start = spec["start"]
+    result: dict[str, object] = {}
     pred = walk.build(cfg, out, log=None)
-    guess = walk.kinematic_guess(pred)
-    if guess_from is not None:
-        guess = guess_from.resampled_guess(pred.step_time)
-    sol = pred.study.solve(guess, warm_start=guess_from is not None)
-    sol, _ = walk.postprocess(pred, sol, None, t0)
-    return sol, time.perf_counter() - t0
+    if start == "cold":  # walk.run(cold=True) without writing the output folder
+        guess, staged = walk.kinematic_guess(pred), False
+        if cfg.solver.initial_guess in ("sagittal", "library"):
+            stage = walk.build(walk.sagittal_stage_config(cfg, pred), out / "stage", log=None)
+            first = stage.study.solve(walk.kinematic_guess(stage))
+            if first.converged:
+                first.summary["contact_frames"] = [p.frame for p in stage.contact.points]
+                guess, staged = walk.guess_from(pred, first), True
+        sol = pred.study.solve(guess)
+        sol.summary["start"] = "sagittal stage" if staged else "pattern"
+        sol, _ = walk.postprocess(pred, sol, None, t0)
+    else:
+        gait = gait_library.nearest(pred)
+        if gait is None:
+            return {"not_run": "no library entry matches the task"}
+        result["library_entry"] = gait.folder.name
+        # the library branch of walk.run (the output folder is not written), with or
+        # without the entry's multipliers
+        multipliers = gait_library.library_multipliers(gait) if start != "-mult" else None
+        scales = gait_library.library_scale_guess(pred, gait)
+        if scales is not None:
+            pred.study.transcription.scale_guess = scales
+        sol = pred.study.solve(gait_library.library_guess(pred, gait), warm_start=True,
+                               multipliers=multipliers)
+        sol.summary["start"] = f"library:{gait.folder.name}"
+        sol, _ = walk.postprocess(pred, sol, None, t0)
+    main = records[-1] if records else {}
+    result.update(main)
+    result.update(converged=bool(sol.converged), status=sol.status,
+                  objective=float(sol.objective), total_iterations=int(sol.iterations),
+                  start_used=str(sol.summary.get("start")),
+                  multipliers_warm_start=sol.summary.get("multipliers_warm_start"),
+                  in_process_wall_s=time.perf_counter() - t0, solves=len(records),
+                  peak_rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)
+    if len(records) > 1:  # the sagittal stage (and restarts) before the last solve
+        result["earlier_solves"] = [{k: r[k] for k in ("iterations", "n_variables", "solve_s",
+                                                        "numeric_factorizations")}
+                                    for r in records[:-1]]
+    return result
 
 
-def _cli(path: Path, out: Path) -> tuple[float, int, dict, float]:
-    """``predyn predict path --out out`` in a fresh process: wall s, exit code, summary, MB."""
+def run_child(spec: dict, timeout: float) -> dict:
+    """``spec`` in a fresh process: its figures plus the process's wall time."""
     t0 = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-m", "predyn", "predict", str(path), "--out",
-                           str(out), "--quiet", "--no-html"], capture_output=True, text=True)
+    try:
+        proc = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--child",
+                               json.dumps(spec)], capture_output=True, text=True,
+                              timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return {"not_run": f"timeout after {timeout:.0f} s", "process_wall_s": timeout}
     wall = time.perf_counter() - t0
-    summary = json.loads((out / "summary.json").read_text()) if (out / "summary.json").is_file() \
-        else {}
-    rss_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0
-    return wall, proc.returncode, summary, rss_mb
+    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("{")]
+    if proc.returncode != 0 or not lines:
+        tail = (proc.stderr or proc.stdout).strip().splitlines()[-3:]
+        return {"not_run": f"exit {proc.returncode}: {' | '.join(tail)}",
+                "process_wall_s": wall}
+    out = json.loads(lines[-1])
+    out["process_wall_s"] = wall
+    return out
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--nodes", type=int, nargs="*", default=[10, 20, 40])
-    ap.add_argument("--full55", action="store_true", help="also time the 55-DOF walk")
-    ap.add_argument("--max-iter", type=int, default=3000)
-    args = ap.parse_args()
-    figures: dict[str, object] = {"omp_num_threads": os.environ.get("OMP_NUM_THREADS")}
-    rows: list[tuple[str, str, str, str, str]] = []
-    sag = ROOT / "configs" / "walk_sagittal.yaml"
-    with tempfile.TemporaryDirectory() as tmpdir:
-        tmp = Path(tmpdir)
-        path = _config(sag, tmp, **{"solver.max_iterations": args.max_iter})
-        cold, rc, summ, rss = _cli(path, tmp / "cold")
-        figures["cold_wall_s"] = cold
-        figures["cold_exit"] = rc
-        figures["cold_iterations"] = summ.get("iterations")
-        figures["cold_peak_rss_mb"] = rss
-        rows.append(("cold CLI (sagittal)", str(summ.get("iterations", "-")),
-                     f"{summ.get('solve_time_s', float('nan')):.1f}", f"{cold:.1f}",
-                     "ok" if rc == 0 else f"exit {rc}"))
+# -- the parent: the table ----------------------------------------------------------------
+def _f(x: object, fmt: str) -> str:
+    return "-" if x is None else format(x, fmt)
 
-        first, wall = _solve(path, tmp / "repeat")
-        figures["repeat"] = {"wall_s": wall, "solve_s": first.solve_time_s,
-                             "iterations": first.iterations, "converged": first.converged}
-        rows.append(("repeat (sagittal)", str(first.iterations), f"{first.solve_time_s:.1f}",
-                     f"{wall:.1f}", str(first.converged)))
 
-        v = float(first.summary["speed_m_s"]) + 0.05
-        path2 = _config(sag, tmp, speed=v, **{"solver.max_iterations": args.max_iter})
-        warm, wall = _solve(path2, tmp / "warm", guess_from=first)
-        cold2, wall_c = _solve(path2, tmp / "cold2")
-        figures["warm_start"] = {"speed_m_s": v, "wall_s": wall, "solve_s": warm.solve_time_s,
-                                 "iterations": warm.iterations, "converged": warm.converged,
-                                 "from_pattern_iterations": cold2.iterations,
-                                 "from_pattern_solve_s": cold2.solve_time_s}
-        rows.append((f"warm start {v:.2f} m/s", str(warm.iterations),
-                     f"{warm.solve_time_s:.1f}", f"{wall:.1f}", str(warm.converged)))
-        rows.append(("  same from pattern", str(cold2.iterations),
-                     f"{cold2.solve_time_s:.1f}", f"{wall_c:.1f}", str(cold2.converged)))
-
-        sweep = []
-        for n in args.nodes:
-            p = _config(sag, tmp, **{"transcription.nodes": n,
-                                     "solver.max_iterations": args.max_iter})
-            sol, wall = _solve(p, tmp / f"n{n}")
-            sweep.append({"nodes": n, "iterations": sol.iterations,
-                          "solve_s": sol.solve_time_s, "wall_s": wall,
-                          "converged": sol.converged,
-                          "s_per_iteration": sol.solve_time_s / max(sol.iterations, 1)})
-            rows.append((f"sagittal N={n}", str(sol.iterations), f"{sol.solve_time_s:.1f}",
-                         f"{wall:.1f}", str(sol.converged)))
-        figures["sagittal_nodes"] = sweep
-
-        if args.full55:
-            p = _config(ROOT / "configs" / "walk.yaml", tmp,
-                        **{"solver.max_iterations": args.max_iter})
-            wall, rc, summ, rss = _cli(p, tmp / "h55")
-            its = summ.get("iterations") or 0
-            figures["human55"] = {"nodes": summ.get("nodes"), "iterations": its,
-                                  "solve_s": summ.get("solve_time_s"), "wall_s": wall,
-                                  "exit": rc, "converged": summ.get("converged"),
-                                  "status": summ.get("status"), "objective": summ.get("objective"),
-                                  "s_per_iteration": (summ.get("solve_time_s") or 0) / max(its, 1),
-                                  "peak_rss_mb": rss}
-            rows.append((f"human55 N={summ.get('nodes')} (CLI)", str(its),
-                         f"{summ.get('solve_time_s', float('nan')):.1f}", f"{wall:.1f}",
-                         str(summ.get("converged"))))
-            if summ.get("converged"):
-                from predyn.solution import Solution
-
-                v55 = float(summ["speed_m_s"]) + 0.05
-                p2 = _config(ROOT / "configs" / "walk.yaml", tmp, speed=v55,
-                             **{"solver.max_iterations": args.max_iter})
-                warm, wall = _solve(p2, tmp / "h55warm", guess_from=Solution.load(tmp / "h55"))
-                figures["human55_warm_start"] = {
-                    "speed_m_s": v55, "wall_s": wall, "solve_s": warm.solve_time_s,
-                    "iterations": warm.iterations, "converged": warm.converged,
-                    "s_per_iteration": warm.solve_time_s / max(warm.iterations, 1)}
-                rows.append((f"human55 warm {v55:.2f} m/s", str(warm.iterations),
-                             f"{warm.solve_time_s:.1f}", f"{wall:.1f}", str(warm.converged)))
-
-    print(f"{'run':28s} {'iter':>6s} {'solve s':>8s} {'wall s':>8s}  converged")
+def table(rows: list[dict]) -> str:
+    head = (f"{'config':20s} {'N':>3s} {'start':10s} {'iter':>5s} {'fact':>5s} {'f/it':>5s} "
+            f"{'dw>0':>5s} {'s/fact':>7s} {'fun s':>6s} {'ipopt s':>8s} {'wall s':>7s} "
+            f"{'RSS MB':>7s}  status")
+    lines = [head]
     for r in rows:
-        print(f"{r[0]:28s} {r[1]:>6s} {r[2]:>8s} {r[3]:>8s}  {r[4]}")
-    print(json.dumps(figures))
+        lines.append(
+            f"{r['config']:20s} {r['nodes']:>3d} {r['start']:10s} "
+            f"{_f(r.get('iterations'), 'd'):>5s} {_f(r.get('numeric_factorizations'), 'd'):>5s} "
+            f"{_f(r.get('factorizations_per_iteration'), '.2f'):>5s} "
+            f"{_f(r.get('perturbed_iterations'), 'd'):>5s} "
+            f"{_f(r.get('s_per_factorization'), '.3f'):>7s} "
+            f"{_f(r.get('function_wall_s'), '.2f'):>6s} {_f(r.get('solve_s'), '.1f'):>8s} "
+            f"{_f(r.get('process_wall_s'), '.1f'):>7s} {_f(r.get('peak_rss_mb'), '.0f'):>7s}  "
+            + (r["not_run"] if "not_run" in r else
+               f"{r.get('status')} obj {r.get('objective', float('nan')):.5g}"))
+        for e in r.get("earlier_solves", []):
+            lines.append(f"{'':20s} {'':>3s} {'  stage':10s} {e['iterations']:>5d} "
+                         f"{_f(e.get('numeric_factorizations'), 'd'):>5s} {'':>5s} {'':>5s} "
+                         f"{'':>7s} {'':>6s} {e['solve_s']:>8.1f}   ({e['n_variables']} "
+                         "variables)")
+    return "\n".join(lines)
+
+
+def ratios(rows: list[dict]) -> list[dict]:
+    """library / cold and +mult / -mult of the same config and mesh."""
+    out = []
+    key = {(r["config"], r["nodes"], r["start"]): r for r in rows if "not_run" not in r}
+    for (cfg, n, start), r in key.items():
+        ref = {"library": "cold", "+mult": "-mult"}.get(start)
+        base = key.get((cfg, n, ref)) if ref else None
+        if base is None:
+            continue
+        out.append({"config": cfg, "nodes": n, "run": start, "reference": ref,
+                    "iterations_ratio": (r["iterations"] / base["iterations"]
+                                         if base.get("iterations") else None),
+                    "wall_ratio": r["process_wall_s"] / base["process_wall_s"],
+                    "solve_ratio": r["solve_s"] / base["solve_s"] if base.get("solve_s")
+                    else None})
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--configs", nargs="*", default=["configs/walk.yaml"])
+    ap.add_argument("--meshes", default="default",
+                    help="comma-separated: default, 2x, or a number of intervals")
+    ap.add_argument("--starts", default="library,multipliers",
+                    help=f"comma-separated, of {', '.join(STARTS)} (cold 55-DOF: minutes)")
+    ap.add_argument("--nearby-speed", type=float, default=1.4)
+    ap.add_argument("--max-iter", type=int, default=3000)
+    ap.add_argument("--timeout", type=float, default=1800.0, help="per run (s)")
+    ap.add_argument("--keep", type=Path, help="keep the runs' folders and IPOPT logs here")
+    ap.add_argument("--no-log", action="store_true",
+                    help="no IPOPT log (no factorization counts), to see what it costs")
+    ap.add_argument("--child", help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.child:
+        print(json.dumps(child(json.loads(args.child))))
+        return 0
+    starts = [s.strip() for s in args.starts.split(",") if s.strip()]
+    bad = [s for s in starts if s not in STARTS]
+    if bad:
+        ap.error(f"--starts: unknown {bad}; expected some of {STARTS}")
+    rows: list[dict] = []
+    with tempfile.TemporaryDirectory() as tmpdir:
+        tmp = args.keep or Path(tmpdir)
+        for c in args.configs:
+            base = (ROOT / c) if not Path(c).is_absolute() else Path(c)
+            data = yaml.safe_load(base.read_text())
+            default = int((data.get("transcription") or {}).get("nodes", 20))
+            for token in args.meshes.split(","):
+                n = mesh_nodes(token, default)
+                runs = []
+                for s in starts:
+                    runs += [("+mult", True), ("-mult", True)] if s == "multipliers" \
+                        else [(s, False)]
+                for name, nearby in runs:
+                    tag = f"{base.stem}_n{n}_{name}"
+                    folder = tmp / tag
+                    folder.mkdir(parents=True, exist_ok=True)
+                    changes: dict[str, object] = {"transcription.nodes": n,
+                                                  "solver.max_iterations": args.max_iter}
+                    if name != "cold":
+                        changes["solver.initial_guess"] = "library"
+                    if nearby:
+                        changes["speed"] = args.nearby_speed
+                    path = write_config(base, folder / "config.yaml", **changes)
+                    spec = {"config": str(path), "start": name, "out": str(folder / "out"),
+                            "logdir": str(folder), "log": not args.no_log}
+                    r = run_child(spec, args.timeout)
+                    r.update(config=base.name, nodes=n, start=name,
+                             speed=args.nearby_speed if nearby else data.get("speed"))
+                    rows.append(r)
+                    print(table([r]).splitlines()[-1], file=sys.stderr, flush=True)
+    print(table(rows))
+    rel = ratios(rows)
+    for q in rel:
+        print(f"{q['config']} N={q['nodes']}: {q['run']} / {q['reference']}: iterations "
+              f"{_f(q['iterations_ratio'], '.2f')}, wall {q['wall_ratio']:.2f}")
+    print(json.dumps({"omp_num_threads": os.environ.get("OMP_NUM_THREADS"), "runs": rows,
+                      "ratios": rel}))
     return 0
 
 

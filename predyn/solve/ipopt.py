@@ -88,6 +88,9 @@ class SolverResult:
     #: IPOPT's multipliers at the solution (scaled NLP): of the bounds and of the constraints
     lam_x: np.ndarray | None = None
     lam_g: np.ndarray | None = None
+    #: CasADi's ``nlpsol.stats()`` of the solve (calls and times of the NLP functions, the
+    #: per-iteration record; see :mod:`predyn.solve.stats`)
+    stats: dict = field(default_factory=dict)
 
     @property
     def reason(self) -> str:
@@ -228,4 +231,4 @@ class IpoptSolver:
             solve_time_s=elapsed, constraint_violation=nlp.constraint_violation(g),
             worst_constraints=nlp.worst_constraints(g),
             lam_x=np.asarray(sol["lam_x"], float).reshape(-1),
-            lam_g=np.asarray(sol["lam_g"], float).reshape(-1))
+            lam_g=np.asarray(sol["lam_g"], float).reshape(-1), stats=dict(stats))
