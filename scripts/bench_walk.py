@@ -17,7 +17,8 @@ Each run is a fresh process (``--child``), one at a time. Per config, mesh and s
   without writing the output folder);
 * ``multipliers``: a nearby task (the config at ``--nearby-speed``, step length kept) from
   the library gait, scaled from the entry's ``scales/``, twice: with the entry's multipliers
-  (``+mult``) and without them (``-mult``), the second being the reference of the first;
+  (``+mult``) and without them (``-mult``), the second being the reference of the first
+  (``--starts +mult`` or ``-mult``: only one of them);
 
 a start the config has no library entry for is reported as not run. Meshes: ``default``
 (the config's intervals), ``2x`` (twice as many) or a number of intervals.
@@ -32,6 +33,9 @@ time of IPOPT's ``LinearSystemFactorization`` (timing statistics) per factorizat
 wall time of the NLP functions (CasADi's ``t_wall_nlp_*``); IPOPT's solve time; the process's
 wall time (interpreter start to exit: imports, model, transcription, solve, post-processing)
 and its peak resident set (``ru_maxrss`` of the child itself).
+
+``--hessian-psd rnea,kinematics`` solves with per-point Hessian blocks projected on the PSD
+matrices (``HermiteSimpson(hessian_psd=...)``, scripts/curvature_walk.py says why).
 
 Ratios against a reference of the same run: ``library`` / ``cold`` and ``+mult`` / ``-mult``
 (iterations and wall). Prints a table and, last, one JSON line with every figure.
@@ -57,7 +61,7 @@ sys.path.insert(0, str(ROOT))
 
 import yaml  # noqa: E402
 
-STARTS = ("cold", "library", "multipliers")
+STARTS = ("cold", "library", "multipliers", "+mult", "-mult")
 
 
 def mesh_nodes(token: str, default: int) -> int:
@@ -119,11 +123,18 @@ def child(spec: dict) -> dict:
     out = Path(spec["out"])
     start = spec["start"]
     result: dict[str, object] = {}
-    pred = walk.build(cfg, out, log=None)
+    psd = tuple(spec.get("hessian_psd") or ())
+
+    def built(c):  # noqa: ANN001, ANN202
+        p = walk.build(c, out if c is cfg else out / "stage", log=None)
+        p.study.transcription.hessian_psd = psd  # HermiteSimpson(hessian_psd=...)
+        return p
+
+    pred = built(cfg)
     if start == "cold":  # walk.run(cold=True) without writing the output folder
         guess, staged = walk.kinematic_guess(pred), False
         if cfg.solver.initial_guess in ("sagittal", "library"):
-            stage = walk.build(walk.sagittal_stage_config(cfg, pred), out / "stage", log=None)
+            stage = built(walk.sagittal_stage_config(cfg, pred))
             first = stage.study.solve(walk.kinematic_guess(stage))
             if first.converged:
                 first.summary["contact_frames"] = [p.frame for p in stage.contact.points]
@@ -239,6 +250,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--max-iter", type=int, default=3000)
     ap.add_argument("--timeout", type=float, default=1800.0, help="per run (s)")
     ap.add_argument("--keep", type=Path, help="keep the runs' folders and IPOPT logs here")
+    ap.add_argument("--hessian-psd", default="",
+                    help="comma-separated HermiteSimpson(hessian_psd=...) blocks: rnea, "
+                         "kinematics (default: none, the exact Hessian)")
+    ap.add_argument("--ipopt", action="append", default=[], metavar="NAME=VALUE",
+                    help="a further IPOPT option for every run (solver.ipopt)")
     ap.add_argument("--no-log", action="store_true",
                     help="no IPOPT log (no factorization counts), to see what it costs")
     ap.add_argument("--child", help=argparse.SUPPRESS)
@@ -247,6 +263,10 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(child(json.loads(args.child))))
         return 0
     starts = [s.strip() for s in args.starts.split(",") if s.strip()]
+    ipopt = {}
+    for item in args.ipopt:
+        name, _, value = item.partition("=")
+        ipopt[name] = yaml.safe_load(value)
     bad = [s for s in starts if s not in STARTS]
     if bad:
         ap.error(f"--starts: unknown {bad}; expected some of {STARTS}")
@@ -262,9 +282,11 @@ def main(argv: list[str] | None = None) -> int:
                 runs = []
                 for s in starts:
                     runs += [("+mult", True), ("-mult", True)] if s == "multipliers" \
-                        else [(s, False)]
+                        else [(s, s in ("+mult", "-mult"))]
                 for name, nearby in runs:
-                    tag = f"{base.stem}_n{n}_{name}"
+                    tag = f"{base.stem}_n{n}_{name}" + (
+                        f"_psd-{args.hessian_psd.replace(',', '-')}" if args.hessian_psd
+                        else "") + "".join(f"_{k}-{v}" for k, v in ipopt.items())
                     folder = tmp / tag
                     folder.mkdir(parents=True, exist_ok=True)
                     changes: dict[str, object] = {"transcription.nodes": n,
@@ -273,11 +295,16 @@ def main(argv: list[str] | None = None) -> int:
                         changes["solver.initial_guess"] = "library"
                     if nearby:
                         changes["speed"] = args.nearby_speed
+                    if ipopt:
+                        changes["solver.ipopt"] = {**(data.get("solver") or {}).get(
+                            "ipopt", {}), **ipopt}
                     path = write_config(base, folder / "config.yaml", **changes)
                     spec = {"config": str(path), "start": name, "out": str(folder / "out"),
-                            "logdir": str(folder), "log": not args.no_log}
+                            "logdir": str(folder), "log": not args.no_log,
+                            "hessian_psd": [b for b in args.hessian_psd.split(",") if b]}
                     r = run_child(spec, args.timeout)
                     r.update(config=base.name, nodes=n, start=name,
+                             hessian_psd=args.hessian_psd or None, ipopt=ipopt or None,
                              speed=args.nearby_speed if nearby else data.get("speed"))
                     rows.append(r)
                     print(table([r]).splitlines()[-1], file=sys.stderr, flush=True)

@@ -36,6 +36,7 @@ import dataclasses
 import json
 import os
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -74,7 +75,9 @@ def library_iterate(pred):  # noqa: ANN001, ANN201
 
 
 def cold_iterate(pred, cfg, iterations: int):  # noqa: ANN001, ANN201
-    stage = walk.build(walk.sagittal_stage_config(cfg, pred), None, log=None)
+    # (the stage's generated sagittal model is written into a scratch folder)
+    stage = walk.build(walk.sagittal_stage_config(cfg, pred), Path(tempfile.mkdtemp()),
+                       log=None)
     first = stage.study.solve(walk.kinematic_guess(stage))
     first.summary["contact_frames"] = [p.frame for p in stage.contact.points]
     nlp = pred.study.transcription.transcribe(pred.problem, walk.guess_from(pred, first))
