@@ -4,7 +4,7 @@ Usage::
 
     OMP_NUM_THREADS=1 python scripts/bench_walk.py [--configs configs/walk.yaml ...]
         [--meshes default,2x,50] [--starts cold,library,multipliers] [--nearby-speed 1.4]
-        [--max-iter N] [--timeout S]
+        [--max-iter N] [--timeout S] [--ipopt NAME=VALUE ...] [--keep DIR] [--no-log]
 
 Each run is a fresh process (``--child``), one at a time. Per config, mesh and start:
 
@@ -34,8 +34,7 @@ wall time of the NLP functions (CasADi's ``t_wall_nlp_*``); IPOPT's solve time; 
 wall time (interpreter start to exit: imports, model, transcription, solve, post-processing)
 and its peak resident set (``ru_maxrss`` of the child itself).
 
-``--hessian-psd rnea,kinematics`` solves with per-point Hessian blocks projected on the PSD
-matrices (``HermiteSimpson(hessian_psd=...)``, scripts/curvature_walk.py says why).
+``--ipopt NAME=VALUE`` adds an IPOPT option to every run (``solver.ipopt``).
 
 Ratios against a reference of the same run: ``library`` / ``cold`` and ``+mult`` / ``-mult``
 (iterations and wall). Prints a table and, last, one JSON line with every figure.
@@ -123,18 +122,11 @@ def child(spec: dict) -> dict:
     out = Path(spec["out"])
     start = spec["start"]
     result: dict[str, object] = {}
-    psd = tuple(spec.get("hessian_psd") or ())
-
-    def built(c):  # noqa: ANN001, ANN202
-        p = walk.build(c, out if c is cfg else out / "stage", log=None)
-        p.study.transcription.hessian_psd = psd  # HermiteSimpson(hessian_psd=...)
-        return p
-
-    pred = built(cfg)
+    pred = walk.build(cfg, out, log=None)
     if start == "cold":  # walk.run(cold=True) without writing the output folder
         guess, staged = walk.kinematic_guess(pred), False
         if cfg.solver.initial_guess in ("sagittal", "library"):
-            stage = built(walk.sagittal_stage_config(cfg, pred))
+            stage = walk.build(walk.sagittal_stage_config(cfg, pred), out / "stage", log=None)
             first = stage.study.solve(walk.kinematic_guess(stage))
             if first.converged:
                 first.summary["contact_frames"] = [p.frame for p in stage.contact.points]
@@ -157,6 +149,7 @@ def child(spec: dict) -> dict:
                                multipliers=multipliers)
         sol.summary["start"] = f"library:{gait.folder.name}"
         sol, _ = walk.postprocess(pred, sol, None, t0)
+    sol.save(out / "step")  # the step's solution, to compare the gaits of two runs
     main = records[-1] if records else {}
     result.update(main)
     result.update(converged=bool(sol.converged), status=sol.status,
@@ -249,10 +242,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--nearby-speed", type=float, default=1.4)
     ap.add_argument("--max-iter", type=int, default=3000)
     ap.add_argument("--timeout", type=float, default=1800.0, help="per run (s)")
-    ap.add_argument("--keep", type=Path, help="keep the runs' folders and IPOPT logs here")
-    ap.add_argument("--hessian-psd", default="",
-                    help="comma-separated HermiteSimpson(hessian_psd=...) blocks: rnea, "
-                         "kinematics (default: none, the exact Hessian)")
+    ap.add_argument("--keep", type=Path, help="keep the runs' folders (IPOPT logs, the step's "
+                    "solution in <run>/out/step) here")
     ap.add_argument("--ipopt", action="append", default=[], metavar="NAME=VALUE",
                     help="a further IPOPT option for every run (solver.ipopt)")
     ap.add_argument("--no-log", action="store_true",
@@ -284,9 +275,8 @@ def main(argv: list[str] | None = None) -> int:
                     runs += [("+mult", True), ("-mult", True)] if s == "multipliers" \
                         else [(s, s in ("+mult", "-mult"))]
                 for name, nearby in runs:
-                    tag = f"{base.stem}_n{n}_{name}" + (
-                        f"_psd-{args.hessian_psd.replace(',', '-')}" if args.hessian_psd
-                        else "") + "".join(f"_{k}-{v}" for k, v in ipopt.items())
+                    tag = f"{base.stem}_n{n}_{name}" + "".join(f"_{k}-{v}"
+                                                               for k, v in ipopt.items())
                     folder = tmp / tag
                     folder.mkdir(parents=True, exist_ok=True)
                     changes: dict[str, object] = {"transcription.nodes": n,
@@ -300,11 +290,10 @@ def main(argv: list[str] | None = None) -> int:
                             "ipopt", {}), **ipopt}
                     path = write_config(base, folder / "config.yaml", **changes)
                     spec = {"config": str(path), "start": name, "out": str(folder / "out"),
-                            "logdir": str(folder), "log": not args.no_log,
-                            "hessian_psd": [b for b in args.hessian_psd.split(",") if b]}
+                            "logdir": str(folder), "log": not args.no_log}
                     r = run_child(spec, args.timeout)
                     r.update(config=base.name, nodes=n, start=name,
-                             hessian_psd=args.hessian_psd or None, ipopt=ipopt or None,
+                             ipopt=ipopt or None,
                              speed=args.nearby_speed if nearby else data.get("speed"))
                     rows.append(r)
                     print(table([r]).splitlines()[-1], file=sys.stderr, flush=True)

@@ -30,9 +30,6 @@ from predyn.transcription.base import NLP, GuessProvider, SymbolicTrajectory, Tr
 #: 3-point Gauss-Legendre rule on [0, 1]: (abscissa, weight).
 _GAUSS3 = ((0.5 - np.sqrt(15) / 10, 5 / 18), (0.5, 8 / 18), (0.5 + np.sqrt(15) / 10, 5 / 18))
 
-#: Per-point Hessian blocks that ``HermiteSimpson(hessian_psd=...)`` can make PSD.
-PSD_BLOCKS = ("rnea", "kinematics")
-
 #: Acceleration of the floor of the unactuated EOM scales (m/s^2), see ``_eom_scale``.
 STANDARD_GRAVITY = 9.81
 
@@ -77,36 +74,6 @@ def _scale(guess: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarra
     s = np.where(s > 1e-9, s, np.where(finite, np.minimum(1.0, bound), 1.0))
     s = np.where(finite, np.clip(s, 1e-3 * bound, bound), s)
     return s
-
-
-class _PSDBlocks(ca.Callback):
-    """(n, n m) -> (n, n m): each of the m n x n blocks replaced by its projection on the
-    positive semidefinite matrices (symmetric part, negative eigenvalues set to 0)."""
-
-    def __init__(self, name: str, n: int, m: int):
-        ca.Callback.__init__(self)
-        self.n, self.m = n, m
-        self.construct(name, {})
-
-    def get_n_in(self):
-        return 1
-
-    def get_n_out(self):
-        return 1
-
-    def get_sparsity_in(self, i):
-        return ca.Sparsity.dense(self.n, self.n * self.m)
-
-    def get_sparsity_out(self, i):
-        return ca.Sparsity.dense(self.n, self.n * self.m)
-
-    def eval(self, arg):
-        n, m = self.n, self.m
-        A = np.asarray(arg[0], float).reshape(n, m, n).transpose(1, 0, 2)
-        A = 0.5 * (A + A.transpose(0, 2, 1))
-        ev, U = np.linalg.eigh(A)
-        B = (U * np.maximum(ev, 0.0)[:, None, :]) @ U.transpose(0, 2, 1)
-        return [ca.DM(B.transpose(1, 0, 2).reshape(n, m * n))]
 
 
 class _Builder(SymbolicTrajectory):
@@ -339,14 +306,6 @@ class HermiteSimpson(Transcription):
             CasADi's Hessian of everything else. Same matrix, much cheaper for a large model:
             CasADi's own colouring of the whole NLP pushes ~3 nv directions through every
             point's RNEA.
-        hessian_psd: with ``block_hessian``, per-point blocks of the Hessian of the Lagrangian
-            handed to IPOPT replaced by their projection on the positive semidefinite matrices
-            (negative eigenvalues set to 0), a modified Newton method: the KKT conditions, so
-            the solutions, are those of the same NLP; only the steps differ. ``"rnea"``: the
-            per-point Hessians of lambda^T ID(q, v, a) over (q, v, a); ``"kinematics"``: the
-            per-point q-blocks of the Hessian of the constraints other than the equations of
-            motion (the contact kinematics rows; linear rows add nothing). Default: none.
-            Where the negative curvature IPOPT corrects comes from: scripts/curvature_walk.py.
         scale_guess: where the scales of the unknowns come from (default: the start of
             each solve). The torque scales set the objective's nominal (and a weighted sum's
             term nominals) and the midpoint smoothing's weights, so they change the optimum,
@@ -358,8 +317,7 @@ class HermiteSimpson(Transcription):
     def __init__(self, nodes: int = 40, scaling: bool = True, midpoint_controls: str = "free",
                  block_hessian: bool = False, midpoint_smoothing: float = 0.0,
                  torque_scale_floor: float = 1e-3,
-                 scale_guess: GuessProvider | None = None,
-                 hessian_psd: tuple[str, ...] = ()):
+                 scale_guess: GuessProvider | None = None):
         if nodes < 1:
             raise ValueError("nodes must be >= 1")
         if midpoint_controls not in ("free", "linear"):
@@ -377,10 +335,6 @@ class HermiteSimpson(Transcription):
                              f"{torque_scale_floor}")
         self.torque_scale_floor = float(torque_scale_floor)
         self.scale_guess = scale_guess
-        bad = set(hessian_psd) - set(PSD_BLOCKS)
-        if bad:
-            raise ValueError(f"hessian_psd: expected some of {PSD_BLOCKS}, got {sorted(bad)}")
-        self.hessian_psd = tuple(hessian_psd)
 
     def mesh(self, problem: Problem) -> tuple[np.ndarray, np.ndarray]:
         """Point times t_j = c_j + d_j T of the 2N+1 collocation points.
@@ -502,21 +456,18 @@ class HermiteSimpson(Transcription):
             out["t"] = mesh_c + mesh_d * T
             return out
 
-        hess_lag, callbacks = None, []
+        hess_lag = None
         if self.block_hessian and traj._cons and traj._cons[0][0] == "dynamics":
             eom_div = ca.DM(np.repeat(eom_scale[:, None], M, axis=1))
             g_rest = ca.vertcat(ca.vec(eom_rest / eom_div), *[c[1] for c in traj._cons[1:]])
-            hess_lag, callbacks = self._hessian_function(
-                problem, traj, x, f, g_rest, offsets, xscale, eom_scale, groups["dynamics"],
-                self.hessian_psd)
+            hess_lag = self._hessian_function(problem, traj, x, f, g_rest, offsets, xscale,
+                                              eom_scale, groups["dynamics"])
         expandable = not any(problem.dynamics.is_a(kind) for kind in ("External",))
         return NLP(x=x, f=f, g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, x0=x0,
                    constraint_groups=groups, unpack=unpack, expandable=expandable,
                    info={"nodes": N, "points": M, "n_variables": int(x.shape[0]),
                          "n_constraints": int(g.shape[0]), "objective_nominal": nominal,
                          "eom_scale_flat": np.tile(eom_scale, M), "hess_lag": hess_lag,
-                         # CasADi does not keep a Python Callback alive: the NLP does
-                         "hess_lag_callbacks": callbacks,
                          "regularization": None if smoothing is None else ca.Function(
                              "midpoint_smoothing", [x], [self.midpoint_smoothing * smoothing])})
 
@@ -538,15 +489,12 @@ class HermiteSimpson(Transcription):
     @staticmethod
     def _hessian_function(problem: Problem, traj: _Builder, x: ca.MX, f: ca.MX, g_rest: ca.MX,
                           offsets: dict, xscale: np.ndarray, eom_scale: np.ndarray,
-                          dyn: slice, psd: tuple[str, ...] = ()) -> tuple[ca.Function, list]:
-        """hess_lag(x, p, lam_f, lam_g) -> triu(H), assembled by blocks (see ``block_hessian``),
-        and the Python callbacks it calls (to be kept alive with it).
+                          dyn: slice) -> ca.Function:
+        """hess_lag(x, p, lam_f, lam_g) -> triu(H), assembled by blocks (see ``block_hessian``).
 
         H = hess(lam_f f + lam_g^T g_rest) + sum_j P_j^T D_j H_j D_j P_j, where H_j is the
         Hessian of (lam_j / s)^T ID(q_j, v_j, a_j) in physical units, D_j the variable scales
-        of (q_j, v_j, a_j) and P_j their positions in x. ``psd`` (see ``hessian_psd``):
-        ``"rnea"`` projects each D_j H_j D_j on the PSD matrices, ``"kinematics"`` each
-        point's q-block of the Hessian of the rows of g_rest after the EOM's.
+        of (q_j, v_j, a_j) and P_j their positions in x.
         """
         sk = problem.skeleton
         nq, nv, M = sk.nq, sk.nv, traj.n_points
@@ -559,46 +507,10 @@ class HermiteSimpson(Transcription):
         lam_f = ca.MX.sym("lam_f")
         lam_g = ca.MX.sym("lam_g", g_rest.shape[0])
         p = ca.MX.sym("p", 0)
-        keep = []  # the PSD projections' callbacks, alive as long as the function
-        n_dyn = dyn.stop - dyn.start
-        if "kinematics" in psd and g_rest.shape[0] > n_dyn:
-            # the EOM rows' rest and the objective as they are; the other rows' Hessian with
-            # its per-point q-blocks projected
-            H_rest = ca.hessian(lam_f * f + ca.dot(lam_g[:n_dyn], g_rest[:n_dyn]), x)[0]
-            H_con = ca.hessian(ca.dot(lam_g[n_dyn:], g_rest[n_dyn:]), x)[0]
-            q0 = offsets["q"][0]
-            sparsity = H_con.sparsity()
-            support = sorted({(r - q0) % nq for r, c in zip(*sparsity.get_triplet(),
-                                                             strict=True)
-                              if q0 <= r < q0 + nq * M and q0 <= c < q0 + nq * M
-                              and (r - q0) // nq == (c - q0) // nq})
-            if support:
-                idx = [[q0 + j * nq + i for i in support] for j in range(M)]
-                raw = ca.horzcat(*[H_con[ix, ix] for ix in idx])
-                cb = _PSDBlocks("kinematics_psd", len(support), M)
-                keep.append(cb)
-                proj = ca.horzsplit(cb(raw) - raw, len(support))
-                flat = [i for ix in idx for i in ix]
-                n_s = len(flat)
-                E = ca.DM(ca.Sparsity.triplet(x.shape[0], n_s, flat, list(range(n_s))),
-                          np.ones(n_s))
-                H_con = H_con + ca.mtimes(ca.mtimes(E, ca.diagcat(*proj)), E.T)
-            H_rest = H_rest + H_con
-        else:
-            H_rest = ca.hessian(lam_f * f + ca.dot(lam_g, g_rest), x)[0]
+        H_rest = ca.hessian(lam_f * f + ca.dot(lam_g, g_rest), x)[0]
         Z = ca.vertcat(traj.q, traj.v, traj.a)
         LAM = ca.reshape(lam_g[dyn], nv, M) / ca.DM(np.repeat(eom_scale[:, None], M, axis=1))
-        stacked = hfun.map(M)(Z, LAM)
-        if "rnea" in psd:
-            # projected in the scaled unknowns IPOPT sees (D_j H_j D_j), then unscaled
-            d = np.concatenate([xscale[offsets[name][0] + j * n + np.arange(n)]
-                                for j in range(M) for name, n in (("q", nq), ("v", nv),
-                                                                  ("a", nv))])
-            Sc = ca.DM(np.repeat(d.reshape(M, nz).T, nz, axis=1) * d[None, :])
-            cb = _PSDBlocks("rnea_psd", nz, M)
-            keep.append(cb)
-            stacked = cb(stacked * Sc) / Sc
-        blocks = ca.horzsplit(stacked, nz)
+        blocks = ca.horzsplit(hfun.map(M)(Z, LAM), nz)
         rows, scale = [], []
         for j in range(M):
             for name, n in (("q", nq), ("v", nv), ("a", nv)):
@@ -612,9 +524,8 @@ class HermiteSimpson(Transcription):
         D = ca.DM(ca.Sparsity.diag(nz * M), np.asarray(scale))
         B = ca.diagcat(*blocks)
         H = H_rest + ca.mtimes(ca.mtimes(P, ca.mtimes(ca.mtimes(D, B), D)), P.T)
-        fun = ca.Function("hess_lag", [x, p, lam_f, lam_g], [ca.triu(H)],
-                          ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
-        return fun, keep
+        return ca.Function("hess_lag", [x, p, lam_f, lam_g], [ca.triu(H)],
+                           ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
 
     @staticmethod
     def _eom_scale(problem: Problem, traj: _Builder) -> np.ndarray:
