@@ -13,8 +13,8 @@ Each run is a fresh process (``--child``), one at a time. Per config, mesh and s
   motion (the stage's iterations are reported apart), a config without a library start (the
   sagittal one) starts from the kinematic pattern;
 * ``library``: as ``predyn predict CONFIG``: the nearest shipped library gait, its
-  multipliers and its NLP's scales (the library branch of ``predyn.studies.walk.run``,
-  without writing the output folder);
+  multipliers (ignored by an NLP of another shape, e.g. another mesh) and its NLP's scales
+  (the library branch of ``predyn.studies.walk.run``, without writing the output folder);
 * ``multipliers``: a nearby task (the config at ``--nearby-speed``, step length kept) from
   the library gait, scaled from the entry's ``scales/``, twice: with the entry's multipliers
   (``+mult``) and without them (``-mult``), the second being the reference of the first
@@ -28,11 +28,15 @@ reported apart): IPOPT iterations; numerical factorizations of the KKT system in
 per iteration, counted in IPOPT's own log written at ``file_print_level`` 7 ("Calling
 MUMPS-2 for numerical factorization", every numerical factorization, the least-squares
 multiplier estimate and a restoration phase included; ``predyn.solve.stats``); iterations
-whose Hessian IPOPT perturbed (δ_w > 0, from CasADi's ``stats()["iterations"]``); the wall
-time of IPOPT's ``LinearSystemFactorization`` (timing statistics) per factorization; the
-wall time of the NLP functions (CasADi's ``t_wall_nlp_*``); IPOPT's solve time; the process's
-wall time (interpreter start to exit: imports, model, transcription, solve, post-processing)
-and its peak resident set (``ru_maxrss`` of the child itself).
+whose Hessian IPOPT perturbed (δ_w > 0, from CasADi's ``stats()["iterations"]``); the
+factorization wall time per factorization (IPOPT's timing statistics: IPOPT 3.14 leaves
+``LinearSystemFactorization`` at 0 with MUMPS, so it is ``StdAugSystemSolverMultiSolve``
+less the back solves and the symbolic factorization,
+``predyn.solve.stats.factorization_wall``); the wall time of the NLP functions (CasADi's
+``t_wall_nlp_*``); IPOPT's solve time; the process's wall time (interpreter start to exit:
+imports, model, transcription, solve, post-processing) and its peak resident set
+(``ru_maxrss`` of the child itself). ``--keep DIR`` keeps each run's folder: its config,
+IPOPT logs and the step's solution (``out/step``).
 
 ``--ipopt NAME=VALUE`` adds an IPOPT option to every run (``solver.ipopt``).
 
