@@ -248,3 +248,26 @@ def test_floating_base_model_without_visuals_plays_as_a_stick_figure():
     ball = f"{model.names[j]}_joint"
     assert np.allclose(pb.placements.positions[ball][k], data.oMi[j].translation)
     assert set(pb.frames.forces) == {"left", "right"}
+
+
+@pytest.mark.parametrize("ground", [
+    {"kind": "flat", "level": 0.0},
+    {"kind": "incline", "angle_deg": 5.0, "level": 0.1},
+    {"kind": "stairs", "rise": 0.17, "going": 0.3, "count": 3, "start": 0.05, "level": 0.0}])
+def test_the_viewer_draws_the_ground_the_contact_used(ground):
+    """The viewer's surface (from the summary's description) is the contact element's."""
+    from predyn.task.contact import ground_from_description
+    from predyn.viz.ground import surface_height
+
+    x = np.linspace(-1.0, 2.0, 601)
+    np.testing.assert_allclose(surface_height(ground)(x),
+                               ground_from_description(ground).height(x, 0.0 * x), atol=1e-12)
+    grid = ground_grid(np.array([0.0, -0.2]), np.array([1.0, 0.2]), margin=0.0, ground=ground)
+    pts = np.asarray(grid.geometry.position, float)  # (3, n), float32 in the scene
+    away = np.ones(pts.shape[1], bool)  # off the risers, where float32 x rounds either way
+    if ground["kind"] == "stairs":
+        for xk in ground["start"] + ground["going"] * np.arange(ground["count"]):
+            away &= np.abs(pts[0] - xk) > 1e-5
+    np.testing.assert_allclose(pts[2][away], surface_height(ground)(pts[0][away]), atol=1e-6)
+    if ground["kind"] == "stairs":  # the risers are drawn: the lines climb every step
+        assert pts[2].max() == pytest.approx(3 * 0.17, abs=1e-6)

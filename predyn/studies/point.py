@@ -79,10 +79,11 @@ def predict_walk(cfg: BaseModel, out: Path | None = None, start: Solution | None
         return Predicted(step, cycle=Solution.load(Path(out) / CYCLE_DIR))
     pred = walk.build(cfg, out, log=log)
     if start is None:
-        step = pred.study.solve(kinematic_guess(pred), keep_failed=out)
+        step = pred.study.solve(walk.ground_start(pred, kinematic_guess(pred)),
+                                keep_failed=out)
     else:
-        pred.study = with_scales_of(pred.study, kinematic_guess(pred))
-        step = pred.study.solve(start.resampled_guess(pred.step_time), keep_failed=out,
-                                warm_start=True)
+        pred.study = with_scales_of(pred.study, walk.ground_start(pred, kinematic_guess(pred)))
+        step = pred.study.solve(walk.ground_start(pred, start.resampled_guess(
+            pred.horizon_time)), keep_failed=out, warm_start=True)
     step, cycle = walk.postprocess(pred, step, out, t0)
     return Predicted(step, cycle=cycle)

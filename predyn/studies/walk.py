@@ -508,7 +508,8 @@ def postprocess(pred: WalkPrediction, step: Solution, out: Path | None,
     if pred.is_stride:
         step.summary["asymmetry"] = asymmetry(pred, step)
     cycle.summary.update({k: step.summary[k] for k in (
-        "speed_m_s", "step_length_m", "step_time_s", "cadence_steps_min", "dof", "nodes")})
+        "speed_m_s", "step_length_m", "step_time_s", "cadence_steps_min", "dof", "nodes",
+        "ground")})
     if out is not None:
         out = Path(out)
         step.summary["wall_time_s"] = time.perf_counter() - wall_start
@@ -541,8 +542,9 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
     guess = kinematic_guess(pred)
     start = cfg.solver.initial_guess
     if start == "library":
-        gait = None if cold or (pred.is_stride and pred.mirror is None) else \
-            gait_library.nearest(pred)
+        # a stair is climbed from a stair's start (see solve_from), not from a level gait
+        gait = None if cold or (pred.is_stride and pred.mirror is None) or isinstance(
+            pred.contact.ground, Stairs) else gait_library.nearest(pred)
         if gait is not None:
             if log is not None:
                 print(f"[start] from the library gait {gait.folder.name} ({gait.speed:.2f} m/s, "
@@ -569,16 +571,47 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
         stage.study.name = "sagittal stage"
         if log is not None:
             print(f"[stage] sagittal model ({stage.skeleton.nv} DOF) first", file=log)
-        first = stage.study.solve(ground_start(stage, kinematic_guess(stage)))
+        first = solve_from(stage, kinematic_guess(stage), None, log)
         if first.converged:
             first.summary["contact_frames"] = [p.frame for p in stage.contact.points]
             guess = guess_from(pred, first)
         elif log is not None:
             print("[stage] sagittal stage did not converge; starting from the pattern",
                   file=log)
-    step = pred.study.solve(ground_start(pred, guess), keep_failed=out)
+    step = solve_from(pred, guess, out, log)
     step, _ = postprocess(pred, step, out, t0)
     return step
+
+
+#: Rise (m) of the first stair of the continuation in :func:`solve_from`.
+STAIR_FIRST_RISE = 0.03
+
+
+def solve_from(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001 - GuessProvider
+               log: TextIO | None) -> Solution:
+    """Solve the walk from a level-ground guess; a stair by continuation in its rise.
+
+    Measured on the sagittal model: the 0.17 m stair from the level gait pattern ends
+    locally infeasible (676 iterations), while a 0.03 m stair solves from it and the 0.17 m
+    stair from that (130 + 153 iterations). The first stage is the same walk on a stair of
+    :data:`STAIR_FIRST_RISE`.
+    """
+    g = pred.config.ground
+    if g.kind == "stairs" and g.rise > STAIR_FIRST_RISE:
+        low = pred.config.model_copy(update={"ground": g.model_copy(
+            update={"rise": STAIR_FIRST_RISE})})
+        low_pred = build(low, out, log=log)
+        low_pred.study.name = f"{pred.study.name or 'walk'} on a {STAIR_FIRST_RISE:g} m stair"
+        if log is not None:
+            print(f"[stage] a {STAIR_FIRST_RISE:g} m stair first, then {g.rise:g} m", file=log)
+        first = low_pred.study.solve(ground_start(low_pred, guess))
+        if first.converged:
+            return pred.study.solve(ground_start(pred, first.resampled_guess(
+                pred.horizon_time)), keep_failed=out, warm_start=True)
+        if log is not None:
+            print("[stage] the low stair did not converge; solving the stair directly",
+                  file=log)
+    return pred.study.solve(ground_start(pred, guess), keep_failed=out)
 
 
 def stride_library_guess(pred: WalkPrediction, gait: gait_library.LibraryGait):  # noqa: ANN201

@@ -190,9 +190,29 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: 
                      "toe_off": pred.gait_schedule.toe_off},
         "ground": contact.ground.describe(),
     }
+    clearance = nosing_clearance(contact.ground, x)
+    if clearance is not None:
+        summary["nosing_clearance_m"] = clearance
     if pred.config.name:
         summary["name"] = pred.config.name
     return summary
+
+
+def nosing_clearance(ground: object, x: np.ndarray, band: float = 0.01) -> float | None:
+    """Least height (m) of any contact point above a stair's nosing while it passes over it
+    (within ``band`` m of the nosing in x, on the fine grid; < 0: the point went into the
+    step), or None on a ground without nosings or when no point passes one."""
+    nosings = getattr(ground, "nosings", None)
+    if nosings is None:
+        return None
+    worst = None
+    for k, xk in enumerate(nosings()):
+        top = ground.level + (k + 1) * ground.rise
+        near = np.abs(x[0] - xk) <= band  # (M, P)
+        if near.any():
+            gap = float(np.min(x[2][near] - top))
+            worst = gap if worst is None else min(worst, gap)
+    return worst
 
 
 def grf_csv(cycle: Solution, body_weight: float) -> str:

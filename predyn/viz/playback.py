@@ -63,6 +63,8 @@ class Playback:
     arrow_style: ArrowStyle
     com: np.ndarray | None = None
     title: str = "predyn"
+    #: the surface walked on (``summary["ground"]``; None: the floor z = 0)
+    ground: dict | None = None
 
     @classmethod
     def from_solution(cls, solution: Solution, *, fps: float = DEFAULT_FPS, com_trail: bool = False,
@@ -105,7 +107,7 @@ class Playback:
         name = skeleton.path.stem if skeleton.path else "predyn"
         return cls(skeleton=skeleton, frames=frames, scene=scene, placements=placements,
                    clip=clip, center=center, radius=radius, arrow_style=style, com=com,
-                   title=f"predyn: {name}")
+                   title=f"predyn: {name}", ground=solution.summary.get("ground"))
 
     # -- sending ------------------------------------------------------------------------------
     def load(self, vis: meshcat.Visualizer, *, play: bool = True,
@@ -119,7 +121,7 @@ class Playback:
         vis[ROOT].set_transform(shift)
         lo = self.center - self.radius
         hi = self.center + self.radius
-        vis[f"{ROOT}/ground"].set_object(ground_grid(lo, hi))
+        vis[f"{ROOT}/ground"].set_object(ground_grid(lo, hi, ground=self.ground))
         for name, obj in zip(self.scene.names, self.scene.objects, strict=True):
             node = vis[f"{ROOT}/skeleton/{name}"]
             node.set_object(obj)

@@ -280,6 +280,7 @@ class PointContact(ForceElement):
 
         # One unknown anchor (x, y) per loaded run of each point: where it stands.
         anchor: dict[tuple[int, int], ca.MX] = {}
+        anchor_guess: dict[tuple[int, int], np.ndarray] = {}
         run_of = np.full((P, M), -1)
         for i in range(P):
             idx = np.flatnonzero(loaded[i])
@@ -288,6 +289,7 @@ class PointContact(ForceElement):
                     continue
                 run_of[i, run] = r
                 g = x_guess[:2, run, i].mean(axis=1)
+                anchor_guess[i, r] = g
                 # on a stair, the point stays on the tread it stands on in the guess
                 lo, hi = self.ground.tread(float(g[0]))
                 anchor[i, r] = traj.add_variable(f"anchor_{self.points[i].frame}_{r}", 2,
@@ -320,7 +322,9 @@ class PointContact(ForceElement):
                         continue
                     col = j * P + i
                     if c == 2:
-                        stand.append(self._stance_height(x, col, x_guess[:, j, i]))
+                        # the surface under the run's anchor: one tread for the whole run
+                        run = int(run_of[i, j])
+                        stand.append(self._stance_height(x, col, anchor_guess[i, run]))
                     else:
                         stand.append(x[c, col] - anchor[i, int(run_of[i, j])][c])
                         selected[i, c, j] = True
@@ -365,8 +369,9 @@ class PointContact(ForceElement):
                                 lower=0.0, upper=np.inf)
 
     def _stance_height(self, x: ca.MX, col: int, x_guess: np.ndarray) -> ca.MX:
-        """z_p - h of a loaded point (m). On stairs the tread is the one under the guess's
-        point (h is piecewise constant there); elsewhere h(x_p, y_p)."""
+        """z_p - h of a loaded point (m). On stairs the tread is the one under the guess of
+        the run's anchor (h is piecewise constant there, and the anchor is bounded to that
+        tread); elsewhere h(x_p, y_p)."""
         if getattr(self.ground, "kind", "") == "stairs":
             return x[2, col] - float(self.ground.height(x_guess[0], x_guess[1]))
         return self._above(x, col, "height")
