@@ -1,7 +1,7 @@
 """Ground-reaction-force conventions shared by the walk summary and validation.
 
 One threshold decides when a foot is on the ground and one peak finder counts the maxima of a
-vertical force, so that ``summary.json`` (:mod:`predyn.studies.walk_summary`) and
+vertical force, so that ``summary.json`` (:mod:`predyn.tasks.walk.summary`) and
 ``validation.json`` (:mod:`predyn.validation`) give the same stance, double support and peaks
 for the same walk.
 """

@@ -36,7 +36,7 @@ CONFIG = ROOT / "configs" / "walk_sagittal.yaml"
 
 def _import_everything() -> None:
     import predyn.studies.point  # noqa: F401
-    import predyn.studies.walk  # noqa: F401
+    import predyn.tasks.walk.run  # noqa: F401
     import predyn.viz.gait_plots  # noqa: F401
     import predyn.viz.plots  # noqa: F401
 

@@ -8,13 +8,13 @@ Usage::
 
 Each run is a fresh process (``--child``), one at a time. Per config, mesh and start:
 
-* ``cold``: as ``predyn predict CONFIG --cold`` (``predyn.studies.walk.run``, without writing
+* ``cold``: as ``predyn predict CONFIG --cold`` (``predyn.tasks.walk.run.run``, without writing
   the output folder): a 55-DOF config first solves the sagittal stage and starts from its
   motion (the stage's iterations are reported apart), a config without a library start (the
   sagittal one) starts from the kinematic pattern;
 * ``library``: as ``predyn predict CONFIG``: the nearest shipped library gait, its
   multipliers (ignored by an NLP of another shape, e.g. another mesh) and its NLP's scales
-  (the library branch of ``predyn.studies.walk.run``, without writing the output folder);
+  (the library branch of ``predyn.tasks.walk.run.run``, without writing the output folder);
 * ``multipliers``: a nearby task (the config at ``--nearby-speed``, step length kept) from
   the library gait, scaled from the entry's ``scales/``, twice: with the entry's multipliers
   (``+mult``) and without them (``-mult``), the second being the reference of the first
@@ -101,7 +101,8 @@ def child(spec: dict) -> dict:
     from predyn.config import load_config
     from predyn.solve import IpoptSolver
     from predyn.solve.stats import log_options, summarize
-    from predyn.studies import gait_library, walk
+    from predyn.tasks.walk import library as gait_library
+    from predyn.tasks.walk import run as walk
 
     t0 = time.perf_counter()
     logdir = Path(spec["logdir"])

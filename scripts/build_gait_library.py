@@ -15,7 +15,7 @@ Each entry is the best solution found of its config's problem among these starts
 The solve with the lowest objective is kept (all solve the same problem, whose measure does
 not depend on the start), then polished: solved warm from itself, so that its IPOPT
 multipliers belong to the NLP a walk started from it builds (scaled from the entry). Kept as
-``solution.npz`` + ``summary.json`` + ``multipliers.npz`` (see predyn.studies.gait_library):
+``solution.npz`` + ``summary.json`` + ``multipliers.npz`` (see predyn.tasks.walk.library):
 the library only ever improves. ``--polish``: only that last step, on the current entries.
 Prints a table and ends with one JSON line.
 """
@@ -35,8 +35,8 @@ import numpy as np
 from predyn.config import load_config
 from predyn.config.loader import config_from_data, read_yaml
 from predyn.solution import Solution
-from predyn.studies import walk
-from predyn.studies.gait_library import LIBRARY, MULTIPLIERS, SCALES
+from predyn.tasks.walk import run as walk
+from predyn.tasks.walk.library import LIBRARY, MULTIPLIERS, SCALES
 
 ROOT = Path(__file__).resolve().parents[1]
 #: library name -> config it is solved from

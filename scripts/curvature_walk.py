@@ -51,7 +51,8 @@ import scipy.linalg as sla  # noqa: E402
 import scipy.sparse as sp  # noqa: E402
 
 from predyn.config import load_config  # noqa: E402
-from predyn.studies import gait_library, walk  # noqa: E402
+from predyn.tasks.walk import library as gait_library  # noqa: E402
+from predyn.tasks.walk import run as walk  # noqa: E402
 
 KINEMATIC_GROUPS = ("contact_stance", "contact_no_penetration", "swing_clearance",
                     "foot_distance")

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from predyn.config.loader import config_from_data, read_yaml
 from predyn.config.overrides import apply_overrides
-from predyn.studies import walk
+from predyn.tasks.walk import run as walk
 
 #: Cumulative rows of the ablation: (label, keys set on top of the previous row).
 ABLATION = (

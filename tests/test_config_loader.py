@@ -296,8 +296,8 @@ def _names_what_was_written(key: str, data: dict) -> bool:
 def _check(path: Path, tmp_path: Path, data: dict | None) -> None:
     """The property: a one-line ConfigError naming the file (and, for a schema error, a key
     as written in the file), or a config that builds."""
-    from predyn.studies import walk
     from predyn.tasks.trajectory.build import build
+    from predyn.tasks.walk import run as walk
 
     try:
         cfg = load_config(path)

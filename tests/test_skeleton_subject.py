@@ -11,7 +11,7 @@ from predyn.config import load_config
 from predyn.errors import ConfigError
 from predyn.skeleton import Skeleton
 from predyn.skeleton.subject import generated_model
-from predyn.studies import walk
+from predyn.tasks.walk import run as walk
 from tests.conftest import MODELS, WALK_SAGITTAL_CONFIG, config_data, write_config
 
 

@@ -8,7 +8,8 @@ from pathlib import Path
 import pytest
 
 from predyn.config import load_config
-from predyn.studies import gait_library, walk
+from predyn.tasks.walk import library as gait_library
+from predyn.tasks.walk import run as walk
 from tests.conftest import SMALL_WALK_SOLVER, sagittal_walk_data, write_config
 
 

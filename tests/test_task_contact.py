@@ -9,7 +9,6 @@ import pytest
 
 from predyn.dynamics.mirror import mirror_map
 from predyn.skeleton import Skeleton
-from predyn.studies.walk_schedule import GaitSchedule
 from predyn.task.contact import (
     ContactPoint,
     PointContact,
@@ -17,6 +16,7 @@ from predyn.task.contact import (
     independent_rows,
 )
 from predyn.task.loads import PointLoad, add_loads
+from predyn.tasks.walk.schedule import GaitSchedule
 from tests.conftest import HUMAN55, SAGITTAL
 
 MODELS = {"human55": HUMAN55, "sagittal": SAGITTAL}

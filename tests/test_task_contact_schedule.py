@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from predyn.studies.walk_schedule import GaitSchedule
 from predyn.task.contact import ContactSchedule
+from predyn.tasks.walk.schedule import GaitSchedule
 
 
 def test_intervals_snap_to_points_and_close_at_the_end() -> None:

@@ -102,7 +102,7 @@ if sys.argv[1] == "hidden":
 import casadi as ca
 
 from predyn.config import load_config
-from predyn.studies import walk
+from predyn.tasks.walk import run as walk
 
 pred = walk.build(load_config("configs/walk_sagittal.yaml"), None, log=None)
 nlp = pred.study.transcription.transcribe(pred.problem, walk.kinematic_guess(pred))

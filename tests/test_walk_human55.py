@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from predyn.config import load_config
-from predyn.studies import walk
+from predyn.tasks.walk import run as walk
 from tests.conftest import HUMAN55, WALK55_CONFIG, config_data, human55_walk_data, write_config
 
 pytestmark = pytest.mark.skipif(not HUMAN55.is_file(), reason="models/human55.urdf missing")
@@ -54,7 +54,7 @@ def test_nlp_is_well_posed(tmp_path: Path) -> None:
 
 def test_toes_of_a_rigid_foot_guess_stay_above_the_metatarsals(tmp_path: Path) -> None:
     """settle_toes: where the straight toe tip is below the metatarsals, it is raised to them."""
-    from predyn.studies.walk_guess import settle_toes
+    from predyn.tasks.walk.guess import settle_toes
 
     pred = _prediction(tmp_path, nodes=4)
     t = np.linspace(0, pred.step_time, 201)

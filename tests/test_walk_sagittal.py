@@ -12,7 +12,8 @@ import pytest
 
 from predyn.config import load_config
 from predyn.solution import Solution
-from predyn.studies import walk, walk_summary
+from predyn.tasks.walk import run as walk
+from predyn.tasks.walk import summary as walk_summary
 from tests.conftest import SAGITTAL, SMALL_WALK_SOLVER, sagittal_walk_data, write_config
 
 NODES = 12

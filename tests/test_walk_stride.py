@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from predyn.config import load_config
-from predyn.studies import walk
 from predyn.task.symmetry import Periodicity
+from predyn.tasks.walk import run as walk
 from tests.conftest import sagittal_walk_data, write_config
 
 NODES = 20  # per step, as the shipped sagittal walk; the stride has twice as many

@@ -32,7 +32,8 @@ _BUILDERS: dict[str, list[Callable[[float, float], str]]] = {
 class GeneratedURDF:
     """A URDF file that predyn's generator reproduces: its builder and subject.
 
-    (Not :class:`predyn.config.walk.GeneratedModel`, the config's request to generate a model.)
+    (Not :class:`predyn.tasks.walk.schema.GeneratedModel`, the config's request to generate
+    a model.)
     """
 
     build: Callable[[float, float], str]

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import copy
 import dataclasses
-import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TextIO
@@ -19,7 +18,6 @@ from pydantic import BaseModel
 
 from predyn.simulation import ReferenceMotion
 from predyn.solution import Solution
-from predyn.solution.cycle import CYCLE_DIR
 from predyn.study import Study
 from predyn.task.guess import GuessProvider
 from predyn.tasks import point_of
@@ -64,26 +62,3 @@ def with_scales_of(study: Study, guess: GuessProvider) -> Study:
     transcription = copy.copy(study.transcription)
     transcription.scale_guess = guess
     return dataclasses.replace(study, transcription=transcription)
-
-
-def predict_walk(cfg: BaseModel, out: Path | None = None, start: Solution | None = None,
-                 log: TextIO | None = None) -> Predicted:
-    """:func:`predict` of a ``task: walk`` config (the walk's point predictor in ``TASKS``)."""
-    from predyn.studies import walk
-    from predyn.studies.walk_guess import kinematic_guess
-
-    t0 = time.perf_counter()
-    if start is None and cfg.solver.initial_guess != "pattern" and out is not None:
-        # the config's own start (sagittal stage, or the gait library) as predict runs it
-        step = walk.run(cfg, out, log=log)
-        return Predicted(step, cycle=Solution.load(Path(out) / CYCLE_DIR))
-    pred = walk.build(cfg, out, log=log)
-    if start is None:
-        step = pred.study.solve(walk.ground_start(pred, kinematic_guess(pred)),
-                                keep_failed=out)
-    else:
-        pred.study = with_scales_of(pred.study, walk.ground_start(pred, kinematic_guess(pred)))
-        step = pred.study.solve(walk.ground_start(pred, start.resampled_guess(
-            pred.horizon_time)), keep_failed=out, warm_start=True)
-    step, cycle = walk.postprocess(pred, step, out, t0)
-    return Predicted(step, cycle=cycle)

@@ -49,10 +49,10 @@ class Task:
 TASKS: dict[str, Task] = {t.name: t for t in (
     Task("trajectory", "predyn.tasks.trajectory.schema:TrajectoryConfig",
          runner="predyn.tasks.trajectory.run", point="predyn.tasks.trajectory.run:predict"),
-    Task("walk", "predyn.config.walk:WalkConfig", runner="predyn.studies.walk",
-         point="predyn.studies.point:predict_walk", validated=True),
-    Task("stride", "predyn.config.stride:StrideConfig", runner="predyn.studies.walk",
-         point="predyn.studies.point:predict_walk", validated=True),
+    Task("walk", "predyn.tasks.walk.schema:WalkConfig", runner="predyn.tasks.walk.run",
+         point="predyn.tasks.walk.run:predict", validated=True),
+    Task("stride", "predyn.tasks.stride.schema:StrideConfig", runner="predyn.tasks.walk.run",
+         point="predyn.tasks.walk.run:predict", validated=True),
     Task("identify", "predyn.identification.config:IdentifyConfig", command="identify"),
 )}
 

@@ -169,7 +169,7 @@ class WalkSolverConfig(SolverConfigBase):
     #: "pattern": the kinematic gait pattern; "sagittal": solve the walk on the sagittal
     #: model first (from the pattern) and start from its motion (see docs/walking.md);
     #: "library": warm-start from the nearest solved gait shipped with predyn
-    #: (predyn.studies.gait_library), else as "sagittal"
+    #: (predyn.tasks.walk.library), else as "sagittal"
     initial_guess: Literal["pattern", "sagittal", "library"] = "pattern"
     #: restarts from the last iterate when IPOPT's line search fails near a feasible point
     #: (see predyn.study.Study)

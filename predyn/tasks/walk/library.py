@@ -27,9 +27,9 @@ import numpy as np
 from predyn.solution import Solution
 
 if TYPE_CHECKING:
-    from predyn.studies.walk import WalkPrediction
+    from predyn.tasks.walk.run import WalkPrediction
 
-LIBRARY = Path(__file__).resolve().parents[1] / "data" / "gaits"
+LIBRARY = Path(__file__).resolve().parents[2] / "data" / "gaits"
 MAX_SPEED_GAP = 0.3  # m/s
 MAX_STEP_GAP = 0.15  # m
 MAX_SUBJECT_RATIO = 0.15

@@ -16,10 +16,10 @@ import numpy as np
 from predyn.grf import CONTACT_THRESHOLD_BW, force_peaks
 from predyn.solution import Solution
 from predyn.solution.units import column
-from predyn.studies.walk_guess import SIDES
+from predyn.tasks.walk.guess import SIDES
 
 if TYPE_CHECKING:
-    from predyn.studies.walk import WalkPrediction
+    from predyn.tasks.walk.run import WalkPrediction
 
 #: Points per interval of the fine grid used for checks between collocation points.
 FINE = 10

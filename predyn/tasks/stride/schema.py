@@ -22,7 +22,7 @@ from typing import Annotated, Literal
 from pydantic import Field
 
 from predyn.config.base import Real
-from predyn.config.walk import WalkConfig, WalkTranscriptionConfig
+from predyn.tasks.walk.schema import WalkConfig, WalkTranscriptionConfig
 
 
 class StrideTranscriptionConfig(WalkTranscriptionConfig):

@@ -12,9 +12,9 @@ The NLP (Xiang et al. 2010's predictive dynamics, Hermite-Simpson collocation):
 T = L / v is fixed by the declared speed v and step length L. The step starts at heel strike
 of the leading foot and ends at heel strike of the other one.
 
-Initial guess (deterministic; ``predyn.studies.walk_guess``): a kinematic gait pattern,
+Initial guess (deterministic; ``predyn.tasks.walk.guess``): a kinematic gait pattern,
 torques from inverse dynamics under the scheduled share of body weight on the loaded points.
-Gait figures: ``predyn.studies.walk_summary``.
+Gait figures: ``predyn.tasks.walk.summary``.
 """
 
 from __future__ import annotations
@@ -32,7 +32,6 @@ import pinocchio as pin
 
 from predyn.atomic import atomic_write_text
 from predyn.config.loader import config_path
-from predyn.config.walk import WalkConfig
 from predyn.dynamics.mirror import mirror_map
 from predyn.errors import ConfigError, InputError, ModelError
 from predyn.skeleton import Skeleton, human55, twin_name
@@ -47,16 +46,7 @@ from predyn.solution.cycle import CYCLE_DIR, full_cycle
 from predyn.solution.solution import PASSIVE_EXTRA
 from predyn.solve import IpoptSolver
 from predyn.solve.ipopt import check_ipopt_options
-from predyn.studies import gait_library
-from predyn.studies.walk_guess import (
-    SIDES,
-    guess_from,
-    kinematic_guess,
-    on_ground,
-    place_stairs,
-)
-from predyn.studies.walk_schedule import GaitSchedule
-from predyn.studies.walk_summary import asymmetry, grf_csv, summarize
+from predyn.studies.point import Predicted, with_scales_of
 from predyn.study import Study
 from predyn.task import (
     BoundaryCondition,
@@ -80,6 +70,17 @@ from predyn.task.contact import (
 from predyn.task.loads import PointLoad, add_loads
 from predyn.task.passive import PassiveMoments
 from predyn.task.symmetry import MirrorSymmetry, Periodicity
+from predyn.tasks.walk import library as gait_library
+from predyn.tasks.walk.guess import (
+    SIDES,
+    guess_from,
+    kinematic_guess,
+    on_ground,
+    place_stairs,
+)
+from predyn.tasks.walk.schedule import GaitSchedule
+from predyn.tasks.walk.schema import WalkConfig
+from predyn.tasks.walk.summary import asymmetry, grf_csv, summarize
 from predyn.transcription import HermiteSimpson
 from predyn.transcription.hermite_simpson import interpolate_quadratic
 
@@ -428,7 +429,7 @@ def sagittal_stage_config(cfg: WalkConfig, pred: WalkPrediction,
             for n in cfg.contact.forefoot_points]
     xmin = min(x for _, x in fore)
     keep = [n for n, x in fore if x <= xmin + 1e-3]
-    from predyn.config.walk import GeneratedModel
+    from predyn.tasks.walk.schema import GeneratedModel
 
     data = cfg.model_dump()
     data["model"] = GeneratedModel(kind="sagittal")
@@ -650,3 +651,24 @@ def report(solution: Solution) -> str:
 def interpolate_controls(sol: Solution, times: np.ndarray, name: str) -> np.ndarray:
     """A force element's unknowns at ``times`` (quadratic interpolant), for views."""
     return interpolate_quadratic(times, sol.t, sol.controls[name])
+
+
+def predict(cfg: WalkConfig, out: Path | None = None, start: Solution | None = None,
+            log: TextIO | None = None) -> Predicted:
+    """:func:`predyn.studies.point.predict` of a walk or stride config (its point predictor
+    in ``TASKS``): as ``predyn predict`` runs it, or warm-started from ``start`` with the
+    NLP's scales from the cold guess (:func:`~predyn.studies.point.with_scales_of`)."""
+    t0 = time.perf_counter()
+    if start is None and cfg.solver.initial_guess != "pattern" and out is not None:
+        # the config's own start (sagittal stage, or the gait library) as predict runs it
+        step = run(cfg, out, log=log)
+        return Predicted(step, cycle=Solution.load(Path(out) / CYCLE_DIR))
+    pred = build(cfg, out, log=log)
+    if start is None:
+        step = pred.study.solve(ground_start(pred, kinematic_guess(pred)), keep_failed=out)
+    else:
+        pred.study = with_scales_of(pred.study, ground_start(pred, kinematic_guess(pred)))
+        step = pred.study.solve(ground_start(pred, start.resampled_guess(pred.horizon_time)),
+                                keep_failed=out, warm_start=True)
+    step, cycle = postprocess(pred, step, out, t0)
+    return Predicted(step, cycle=cycle)

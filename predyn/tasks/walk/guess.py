@@ -14,7 +14,7 @@ import numpy as np
 from predyn.solution import Solution
 
 if TYPE_CHECKING:
-    from predyn.studies.walk import WalkPrediction
+    from predyn.tasks.walk.run import WalkPrediction
 
 SIDES = ("left", "right")
 
