@@ -149,11 +149,14 @@ def _share_spine(names: list[str], other: list[str],
     return keep + [(names.index(n), k, 1.0 / len(levels)) for n in levels]
 
 
-def guess_from(pred: WalkPrediction, other: Solution):  # noqa: ANN201 - a GuessProvider
+def guess_from(pred: WalkPrediction, other: Solution,  # noqa: ANN201 - a GuessProvider
+               rest: Solution | None = None):
     """A guess for ``pred`` from another model's solution: DOF and contact points by name.
 
-    DOF the other model lacks are 0, and a trunk that bends at one joint there (the sagittal
-    model's ``l5s1_flexion``) bends equally at this model's spine levels. The toe joints
+    DOF the other model lacks are 0, or follow ``rest`` (a solved step of this model,
+    stretched to the other's duration: e.g. the library gait's arms), and a trunk that
+    bends at one joint there (the sagittal model's ``l5s1_flexion``) bends equally at this
+    model's spine levels. The toe joints
     of a model whose foot is rigid (the sagittal stage) are bent so that the toe tip does
     not go below the metatarsals (:func:`settle_toes`), with speeds and accelerations from
     central differences in time. Forces of points the other model lacks are 0; tau by
@@ -170,9 +173,19 @@ def guess_from(pred: WalkPrediction, other: Solution):  # noqa: ANN201 - a Guess
             and f"{side}_toe" in frames]
     T = float(other.t[-1])
 
+    filled = {i for i, _, _ in rows}
+    extra = [(i, rest.dof_names.index(n)) for i, n in enumerate(names)
+             if rest is not None and i not in filled and n in rest.dof_names
+             and not n.startswith("pelvis_") and "toe" not in n]
+
     def q_at(times: np.ndarray) -> tuple[np.ndarray, ...]:
         s = other.sample(np.clip(times, 0.0, T))
         q, v, a = (np.zeros((len(names), len(times))) for _ in range(3))
+        if extra:
+            Tr = float(rest.t[-1])
+            r = rest.sample(np.clip(times * Tr / T, 0.0, Tr))
+            for i, k in extra:  # rest's time runs Tr / T faster: rates scale with it
+                q[i], v[i], a[i] = r["q"][k], r["v"][k] * Tr / T, r["a"][k] * (Tr / T) ** 2
         for i, k, w in rows:
             q[i], v[i], a[i] = w * s["q"][k], w * s["v"][k], w * s["a"][k]
         return settle_toes(pred, q, toes), v, a, s

@@ -88,6 +88,22 @@ def nearest(pred: WalkPrediction, library: Path = LIBRARY) -> LibraryGait | None
     return min(scored, key=lambda p: p[0])[1] if scored else None
 
 
+def any_gait(pred: WalkPrediction, library: Path = LIBRARY) -> LibraryGait | None:
+    """An entry of the same model and contact points whatever its speed, step and subject
+    (the nearest by :meth:`LibraryGait.distance` when one matches), or None: a start for
+    what a reduced model's stage does not predict."""
+    near = nearest(pred, library)
+    if near is not None:
+        return near
+    frames = tuple(p.frame for p in pred.contact.points)
+    dofs = list(pred.skeleton.dof_names)
+    for g in entries(library):
+        if (g.contact_frames == frames and list(g.solution.dof_names) == dofs
+                and g.leading == pred.config.leading):
+            return g
+    return None
+
+
 def library_guess(pred: WalkPrediction, gait: LibraryGait):  # noqa: ANN201 - GuessProvider
     """The entry's step stretched to the walk's step time (a warm start)."""
     return gait.solution.resampled_guess(pred.step_time)

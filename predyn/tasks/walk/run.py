@@ -575,7 +575,12 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
         first = solve_from(stage, kinematic_guess(stage), None, log)
         if first.converged:
             first.summary["contact_frames"] = [p.frame for p in stage.contact.points]
-            guess = guess_from(pred, first)
+            # what the sagittal model lacks (arms, neck, the frontal plane) from a solved
+            # gait of this model when the library has one: a cold 55-DOF walk from arms at
+            # rest finds a local optimum with the arms raised (docs/walking.md)
+            rest = gait_library.any_gait(pred) if (cfg.solver.initial_guess == "library"
+                                                   and not cold and not pred.is_stride) else None
+            guess = guess_from(pred, first, rest=rest.solution if rest else None)
         elif log is not None:
             print("[stage] sagittal stage did not converge; starting from the pattern",
                   file=log)
