@@ -57,3 +57,14 @@ def test_a_nearby_task_starts_from_the_library(library, tmp_path: Path,
     assert cold.converged and cold.summary.get("start") != "library:sagittal_1.3"
     assert step.iterations < cold.iterations
     assert step.summary["effort"] == pytest.approx(cold.summary["effort"], rel=0.05)
+
+
+def test_any_gait_serves_a_far_task_of_the_same_model_and_feet(library, tmp_path: Path) -> None:
+    """A far task (no match) still gets the entry for what a reduced stage lacks; another
+    leading foot does not (its arms would swing the other way)."""
+    lib, _ = library
+    far = walk.build(load_config(_config(tmp_path, "far", speed=1.9)), None, log=None)
+    assert gait_library.nearest(far, lib) is None
+    assert gait_library.any_gait(far, lib) is not None
+    left = walk.build(load_config(_config(tmp_path, "left", leading="left")), None, log=None)
+    assert gait_library.any_gait(left, lib) is None
