@@ -66,3 +66,26 @@ def test_the_symmetric_stride_reproduces_the_step_and_a_brace_holds(tmp_path) ->
     assert other.max() > 40.0  # the brace is one-sided
     a = json.loads((brace_dir / "summary.json").read_text())["asymmetry"]
     assert a["knee_flexion_range_deg"]["symmetry_index_pct"] < -50.0
+
+
+def test_without_midpoint_smoothing_the_stride_is_exactly_two_steps(tmp_path) -> None:
+    """The smoothing's weights come from each NLP's own torque scales (the step's differ from
+    the stride's); without it the stride started from the step's cycle is the same optimum."""
+    from predyn.solution import Solution
+    from predyn.studies.point import predict
+
+    def cfg(task: str, nodes: int, ipopt: dict):
+        data = sagittal_walk_data(nodes=nodes)
+        data["task"] = task
+        data["transcription"] = {"nodes": nodes, "midpoint_smoothing": 0.0}
+        data["solver"] = {"tolerance": 1e-6, "max_iterations": 1500, "progress_every": 0,
+                          "ipopt": ipopt}
+        return load_config(write_config(tmp_path, data, f"{task}.yaml"))
+
+    step = predict(cfg("walk", 8, {}), out=tmp_path / "step").solution
+    cycle = Solution.load(tmp_path / "step" / "cycle")
+    tight = {"mu_init": 1e-8, "bound_push": 1e-9, "bound_frac": 1e-9}
+    stride = predict(cfg("stride", 16, tight), start=cycle).solution
+    assert step.converged and stride.converged
+    assert stride.objective == pytest.approx(2 * step.objective, rel=1e-3)
+    assert stride.iterations <= 10
