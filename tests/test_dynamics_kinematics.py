@@ -116,3 +116,22 @@ def test_unknown_frames_are_named_in_the_error():
         frame_velocity(model, 9999)
     with pytest.raises(ValueError, match="reference"):
         frame_jacobian(model, 0, "body")
+
+
+def test_frame_positions_of_many_frames_match_pinocchio() -> None:
+    from predyn.dynamics.kinematics import frame_positions
+
+    model = human55_model()
+    names = [f.name for f in model.frames if f.name.endswith(("heel", "toe", "met1", "met5"))]
+    assert len(names) >= 8
+    f = frame_positions(model, names)
+    data = model.createData()
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        q = pin.randomConfiguration(model) if model.nq != model.nv else rng.uniform(
+            -0.5, 0.5, model.nq)
+        pin.framesForwardKinematics(model, data, q)
+        want = np.column_stack([data.oMf[model.getFrameId(n)].translation for n in names])
+        np.testing.assert_allclose(np.asarray(f(q)), want, atol=1e-12)
+    with pytest.raises(ModelError):
+        frame_positions(model, ["no_such_frame"])

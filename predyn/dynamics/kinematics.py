@@ -90,6 +90,28 @@ def frame_placement(model: pin.Model, frame: str | int) -> ca.Function:
                        ["q"], ["p", "R"])
 
 
+def frame_positions(model: pin.Model, frames: list[str]) -> ca.Function:
+    """``Function(q) -> x`` (3 x P, m): world positions of the origins of the named frames.
+
+    One pass over the kinematic tree shared by all frames (the contact points of both feet
+    share most of their chain), each joint's transform composed placement by motion, the
+    frame's offset applied to the point. Matches ``pin.framesForwardKinematics`` then
+    ``data.oMf[frame].translation``.
+    """
+    q = ca.SX.sym("q", model.nq)
+    world: dict[int, Transform] = {0: Transform.identity()}
+    for link in kinematic_tree(model, q):
+        T = world[link.parent]
+        for P, M in zip(link.placements, link.motions, strict=True):
+            T = T.compose(P).compose(M)
+        world[link.joint_id] = T
+    cols = []
+    for name in frames:
+        frame = model.frames[frame_id(model, name)]
+        cols.append(world[frame.parentJoint].act_point(const(frame.placement.translation)))
+    return ca.Function("frame_positions", [q], [ca.horzcat(*cols)], ["q"], ["x"])
+
+
 def _express(oMf: Transform, twist: Motion, reference: Reference) -> Motion:
     if reference == "local":
         return twist

@@ -16,7 +16,7 @@ point. The generalized force on the skeleton is
     Q(q, f) = sum_p J_p(q)^T R f_p        (N m or N; J_p = d x_p / d q, 3 x nv),
 
 with ``x_p(q)`` the world position of the point's frame from the public kinematics
-(:func:`predyn.dynamics.kinematics.frame_placement`; q is a plain vector: nq == nv).
+(:func:`predyn.dynamics.kinematics.frame_positions`; q is a plain vector: nq == nv).
 
 Per collocation point j and point p, with ``loaded[p, j]`` from the schedule and h the
 ground's height (``envelope`` its smooth upper bound for unloaded points):
@@ -55,7 +55,7 @@ from typing import TYPE_CHECKING
 import casadi as ca
 import numpy as np
 
-from predyn.dynamics.kinematics import frame_placement
+from predyn.dynamics.kinematics import frame_positions
 from predyn.skeleton import Skeleton, twin_name
 from predyn.task.contact.ground import FlatGround, Ground
 from predyn.task.contact.schedule import ContactSchedule
@@ -70,15 +70,12 @@ POSITION_SCALE = 0.05
 
 # -- kinematics -----------------------------------------------------------------------------
 def point_positions(model: object, frames: Sequence[str]) -> ca.Function:
-    """``Function(q) -> x`` (3 x P, m): world positions of the origins of the named frames,
-    from :func:`~predyn.dynamics.kinematics.frame_placement` (Pinocchio's ``oMf``)."""
-    q = ca.SX.sym("q", model.nq)
-    cols = []
+    """``Function(q) -> x`` (3 x P, m): world positions of the named frames' origins, from
+    the public kinematics (:func:`~predyn.dynamics.kinematics.frame_positions`)."""
     for name in frames:
         if not model.existFrame(name):
             raise ValueError(f"model has no frame {name!r}")
-        cols.append(frame_placement(model, name)(q)[0])
-    return ca.Function("point_positions", [q], [ca.horzcat(*cols)], ["q"], ["x"])
+    return frame_positions(model, list(frames))
 
 
 def independent_rows(J: np.ndarray, tol: float = 1e-8) -> list[int]:
