@@ -57,7 +57,7 @@ import numpy as np
 
 from predyn.dynamics.kinematics import frame_positions
 from predyn.skeleton import Skeleton, twin_name
-from predyn.task.contact.ground import FlatGround, Ground
+from predyn.task.contact.ground import FlatGround, Ground, Stairs
 from predyn.task.contact.schedule import ContactSchedule
 from predyn.task.forces import ForceElement
 
@@ -369,7 +369,7 @@ class PointContact(ForceElement):
         """z_p - h of a loaded point (m). On stairs the tread is the one under the guess of
         the run's anchor (h is piecewise constant there, and the anchor is bounded to that
         tread); elsewhere h(x_p, y_p)."""
-        if getattr(self.ground, "kind", "") == "stairs":
+        if isinstance(self.ground, Stairs):
             return x[2, col] - float(self.ground.height(x_guess[0], x_guess[1]))
         return self._above(x, col, "height")
 
@@ -413,7 +413,7 @@ class PointContact(ForceElement):
 
     def ground_slope(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(dh/dx, dh/dy) of the loaded surface under points at (3, P) positions x."""
-        if isinstance(self.ground, FlatGround) or getattr(self.ground, "kind", "") == "stairs":
+        if isinstance(self.ground, (FlatGround, Stairs)):
             return np.zeros(x.shape[1]), np.zeros(x.shape[1])
         n = self.R[:, 2]
         return np.full(x.shape[1], -n[0] / n[2]), np.full(x.shape[1], -n[1] / n[2])
