@@ -31,16 +31,24 @@ def angles(folder: str, side: str = "right") -> dict[str, float]:
                               hip.max()), strict=True))
 
 
-def main(argv: list[str]) -> int:
-    rows = {}
-    for arg in argv:
-        name, _, folder = arg.partition("=")
-        rows[name] = {k: float(v) for k, v in angles(folder or name).items()}
-    print("| walk | " + " | ".join(COLUMNS) + " |")
-    print("|---" * (len(COLUMNS) + 1) + "|")
+def print_table(rows: dict[str, dict[str, float]], first: str = "walk") -> None:
+    """A markdown table of ``rows`` (name -> column -> value, deg) and one JSON line."""
+    cols = list(next(iter(rows.values())))
+    print(f"| {first} | " + " | ".join(cols) + " |")
+    print("|---" * (len(cols) + 1) + "|")
     for name, r in rows.items():
-        print(f"| {name} | " + " | ".join(f"{r[c]:.1f}" for c in COLUMNS) + " |")
+        print(f"| {name} | " + " | ".join(f"{r[c]:.1f}" for c in cols) + " |")
     print(json.dumps(rows))
+
+
+def named_folders(argv: list[str]) -> list[tuple[str, str]]:
+    """``name=DIR`` arguments as (name, DIR); a bare DIR names itself."""
+    return [(name, folder or name) for name, _, folder in (a.partition("=") for a in argv)]
+
+
+def main(argv: list[str]) -> int:
+    print_table({name: {k: float(v) for k, v in angles(folder).items()}
+                 for name, folder in named_folders(argv)})
     return 0
 
 

@@ -12,10 +12,10 @@ Prints a table and one JSON line.
 
 from __future__ import annotations
 
-import json
 import sys
 
 import numpy as np
+from compare_angles import named_folders, print_table  # scripts/: run from there
 
 from predyn.solution import Solution
 
@@ -43,16 +43,7 @@ def figures(folder: str, side: str = "right") -> dict[str, float]:
 
 
 def main(argv: list[str]) -> int:
-    rows = {}
-    for arg in argv:
-        name, _, folder = arg.partition("=")
-        rows[name] = figures(folder or name)
-    cols = list(next(iter(rows.values())))
-    print("| stride | " + " | ".join(cols) + " |")
-    print("|---" * (len(cols) + 1) + "|")
-    for name, r in rows.items():
-        print(f"| {name} | " + " | ".join(f"{r[c]:.1f}" for c in cols) + " |")
-    print(json.dumps(rows))
+    print_table({name: figures(folder) for name, folder in named_folders(argv)}, "stride")
     return 0
 
 

@@ -57,7 +57,7 @@ import numpy as np
 
 from predyn.dynamics.kinematics import frame_positions
 from predyn.skeleton import Skeleton, twin_name
-from predyn.task.contact.ground import FlatGround, Ground, Stairs
+from predyn.task.contact.ground import FlatGround, Ground
 from predyn.task.contact.schedule import ContactSchedule
 from predyn.task.forces import ForceElement
 
@@ -226,10 +226,6 @@ class PointContact(ForceElement):
                 P[3 * i + c, 3 * k + c] = sign
         return P
 
-    def end_matrix(self) -> np.ndarray:
-        """The map of the forces at the start onto those at the end under ``end``."""
-        return self.mirror_matrix() if self.end == "mirror" else np.eye(self.n_controls)
-
     # -- ForceElement ----------------------------------------------------------------------
     @property
     def n_controls(self) -> int:
@@ -313,7 +309,7 @@ class PointContact(ForceElement):
                 if not on:
                     continue
                 if on not in cache:
-                    cache[on] = self._independent(on, q_guess[:, j], x_guess[:, j])
+                    cache[on] = self._independent(on, q_guess[:, j])
                 for i, c in cache[on]:
                     if last and c == 2:
                         continue
@@ -365,13 +361,12 @@ class PointContact(ForceElement):
             traj.add_constraint("friction_cone", ca.horzcat(*rows) / self.weight,
                                 lower=0.0, upper=np.inf)
 
-    def _stance_height(self, x: ca.MX, col: int, x_guess: np.ndarray) -> ca.MX:
-        """z_p - h of a loaded point (m). On stairs the tread is the one under the guess of
-        the run's anchor (h is piecewise constant there, and the anchor is bounded to that
-        tread); elsewhere h(x_p, y_p)."""
-        if isinstance(self.ground, Stairs):
-            return x[2, col] - float(self.ground.height(x_guess[0], x_guess[1]))
-        return self._above(x, col, "height")
+    def _stance_height(self, x: ca.MX, col: int, anchor_guess: np.ndarray) -> ca.MX:
+        """z_p - h of a loaded point (m), h the ground's stance height for a run whose anchor
+        the guess puts at ``anchor_guess`` (:meth:`Ground.stance_height`)."""
+        if isinstance(self.ground, FlatGround):
+            return self._above(x, col, "height")
+        return x[2, col] - self.ground.stance_height(x[0, col], x[1, col], anchor_guess)
 
     def _impose_separation(self, traj: SymbolicTrajectory, x: ca.MX, M: int, P: int) -> None:
         """y_a - y_b >= d for every pair of points a, b of the separated groups.
@@ -392,31 +387,25 @@ class PointContact(ForceElement):
         traj.add_constraint("foot_distance", ca.vertcat(*rows) / POSITION_SCALE,
                             lower=sep.distance / POSITION_SCALE, upper=np.inf)
 
-    def _independent(self, on: tuple[int, ...], q: np.ndarray,
-                     x: np.ndarray) -> list[tuple[int, int]]:
+    def _independent(self, on: tuple[int, ...], q: np.ndarray) -> list[tuple[int, int]]:
         """Independent stance rows (point, axis 0/1/2) of a loaded set: normal rows first.
 
         Greedy selection on the position Jacobians at the stance pose q (the guess where the
         set is first loaded): a row is kept when it is linearly independent of those kept
-        before it. The normal row of a point is d(z - h)/dq, with h's slope at the point.
+        before it. The normal row of a point is d(z - h)/dq, with the loaded surface's slope
+        (dh/dx, dh/dy) = (-n_x / n_z, -n_y / n_z) from its one normal n.
         """
         J = np.asarray(self._jacobian(q))
-        slope = self.ground_slope(x)
+        n = self.R[:, 2]
+        slope = (-n[0] / n[2], -n[1] / n[2])
         cand = [(i, 2) for i in on] + [(i, c) for i in on for c in (0, 1)]
         rows = []
         for i, c in cand:
             row = J[3 * i + c]
             if c == 2:
-                row = row - slope[0][i] * J[3 * i] - slope[1][i] * J[3 * i + 1]
+                row = row - slope[0] * J[3 * i] - slope[1] * J[3 * i + 1]
             rows.append(row)
         return [cand[k] for k in independent_rows(np.array(rows))]
-
-    def ground_slope(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(dh/dx, dh/dy) of the loaded surface under points at (3, P) positions x."""
-        if isinstance(self.ground, (FlatGround, Stairs)):
-            return np.zeros(x.shape[1]), np.zeros(x.shape[1])
-        n = self.R[:, 2]
-        return np.full(x.shape[1], -n[0] / n[2]), np.full(x.shape[1], -n[1] / n[2])
 
     # -- numeric views ---------------------------------------------------------------------
     def positions_at(self, q: np.ndarray) -> np.ndarray:

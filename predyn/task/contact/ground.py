@@ -50,6 +50,11 @@ class Ground(ABC):
         """The x-span (m) of the loaded plane under x, where a stance point may stand."""
         return -np.inf, np.inf
 
+    def stance_height(self, x: Any, y: Any, anchor: np.ndarray) -> Any:
+        """h under a stance point at (x, y) whose run the guess anchors at ``anchor`` (m):
+        h(x, y) where the loaded surface is one plane."""
+        return self.height(x, y)
+
     def describe(self) -> dict[str, object]:
         """A JSON-able description (stored with a solution; the viewer draws it)."""
         return {"kind": self.kind}
@@ -151,6 +156,11 @@ class Stairs(Ground):
         k = np.clip(np.floor((np.asarray(x, float) - self.start) / self.going) + 1, 0,
                     self.count)
         return self.level + self.rise * k + 0.0 * np.asarray(y, float)
+
+    def stance_height(self, x: Any, y: Any, anchor: np.ndarray) -> Any:
+        """The height of the tread under the run's anchor: h is piecewise constant, and the
+        anchor is bounded to that tread (:meth:`tread`)."""
+        return float(self.height(anchor[0], anchor[1]))
 
     def envelope(self, x: Any, y: Any) -> Any:
         w = self.edge / 10.0

@@ -53,10 +53,6 @@ class ContactSchedule:
         object.__setattr__(self, "clearance", {f: _checked(f, "clearance", iv)
                                                for f, iv in self.clearance.items()})
 
-    @property
-    def frames(self) -> list[str]:
-        return list(self.loaded)
-
     def loaded_at(self, frames: Iterable[str], n_points: int) -> np.ndarray:
         """(P, n_points) bool: whether frame p is loaded at collocation point j."""
         s = np.linspace(0.0, 1.0, n_points)

@@ -82,26 +82,27 @@ def entries(library: Path = LIBRARY) -> list[LibraryGait]:
             if (f / "solution.npz").is_file() and (f / "summary.json").is_file()]
 
 
-def nearest(pred: WalkPrediction, library: Path = LIBRARY) -> LibraryGait | None:
-    """The matching entry nearest to the walk's task, or None."""
-    scored = [(d, g) for g in entries(library) if (d := g.distance(pred)) is not None]
+def nearest(pred: WalkPrediction, library: Path = LIBRARY, *,
+            gaits: list[LibraryGait] | None = None) -> LibraryGait | None:
+    """The matching entry nearest to the walk's task, or None (``gaits``: the entries when
+    the caller has read them)."""
+    gaits = entries(library) if gaits is None else gaits
+    scored = [(d, g) for g in gaits if (d := g.distance(pred)) is not None]
     return min(scored, key=lambda p: p[0])[1] if scored else None
 
 
 def any_gait(pred: WalkPrediction, library: Path = LIBRARY) -> LibraryGait | None:
-    """An entry of the same model and contact points whatever its speed, step and subject
-    (the nearest by :meth:`LibraryGait.distance` when one matches), or None: a start for
-    what a reduced model's stage does not predict."""
-    near = nearest(pred, library)
+    """An entry of the same model, contact points and leading foot whatever its speed, step
+    and subject (the nearest when one matches), or None: a start for what a reduced model's
+    stage does not predict."""
+    gaits = entries(library)
+    near = nearest(pred, library, gaits=gaits)
     if near is not None:
         return near
     frames = tuple(p.frame for p in pred.contact.points)
-    dofs = list(pred.skeleton.dof_names)
-    for g in entries(library):
-        if (g.contact_frames == frames and list(g.solution.dof_names) == dofs
-                and g.leading == pred.config.leading):
-            return g
-    return None
+    dofs = tuple(pred.skeleton.dof_names)
+    return next((g for g in gaits if g.contact_frames == frames and g.dof_names == dofs
+                 and g.leading == pred.config.leading), None)
 
 
 def library_guess(pred: WalkPrediction, gait: LibraryGait):  # noqa: ANN201 - GuessProvider

@@ -494,11 +494,10 @@ def add_foot_extras(pred: WalkPrediction, sol: Solution) -> dict[str, dict[str, 
 def postprocess(pred: WalkPrediction, step: Solution, out: Path | None,
                 wall_start: float) -> tuple[Solution, Solution]:
     """Extras, the cycle and the summary; write everything into ``out`` when given."""
-    add_foot_extras(pred, step)
-    if pred.is_stride:  # the stride is the cycle
+    wrench = add_foot_extras(pred, step)
+    if pred.is_stride:  # the stride is the cycle, its extras included
         cycle = copy.deepcopy(step)
         cycle.summary = {"of": "gait cycle (the stride)"}
-        wrench = add_foot_extras(pred, cycle)
     else:
         cycle = full_cycle(step, pred.mirror, pred.shift, control_mirror(pred))
         wrench = add_foot_extras(pred, cycle)
@@ -507,7 +506,7 @@ def postprocess(pred: WalkPrediction, step: Solution, out: Path | None,
             sol.extras[PASSIVE_EXTRA] = pred.passive.moments(sol.q, sol.v)
     step.summary.update(summarize(pred, step, cycle, time.perf_counter() - wall_start, wrench))
     if pred.is_stride:
-        step.summary["asymmetry"] = asymmetry(pred, step)
+        step.summary["asymmetry"] = asymmetry(pred, step, wrench)  # the cycle is the stride
     cycle.summary.update({k: step.summary[k] for k in (
         "speed_m_s", "step_length_m", "step_time_s", "cadence_steps_min", "dof", "nodes",
         "ground")})

@@ -16,6 +16,7 @@ import numpy as np
 from predyn.grf import CONTACT_THRESHOLD_BW, force_peaks
 from predyn.solution import Solution
 from predyn.solution.units import column
+from predyn.task.contact import Ground, Stairs
 from predyn.tasks.walk.guess import SIDES
 
 if TYPE_CHECKING:
@@ -198,15 +199,14 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: 
     return summary
 
 
-def nosing_clearance(ground: object, x: np.ndarray, band: float = 0.01) -> float | None:
+def nosing_clearance(ground: Ground, x: np.ndarray, band: float = 0.01) -> float | None:
     """Least height (m) of any contact point above a stair's nosing while it passes over it
     (within ``band`` m of the nosing in x, on the fine grid; < 0: the point went into the
     step), or None on a ground without nosings or when no point passes one."""
-    nosings = getattr(ground, "nosings", None)
-    if nosings is None:
+    if not isinstance(ground, Stairs):
         return None
     worst = None
-    for k, xk in enumerate(nosings()):
+    for k, xk in enumerate(ground.nosings()):
         top = ground.level + (k + 1) * ground.rise
         near = np.abs(x[0] - xk) <= band  # (M, P)
         if near.any():
@@ -243,16 +243,20 @@ def symmetry_index(right: float, left: float) -> float:
     return float(100.0 * (right - left) / mean) if mean != 0 else 0.0
 
 
-def asymmetry(pred: WalkPrediction, stride: Solution) -> dict[str, dict[str, float]]:
+def asymmetry(pred: WalkPrediction, stride: Solution,
+              wrench: dict[str, dict[str, np.ndarray]] | None = None
+              ) -> dict[str, dict[str, float]]:
     """Left and right figures of a predicted stride and their symmetry indices.
 
     Step length: how far a heel lands ahead of the other heel (m; the two add up to the
     stride); stance: the fraction of the cycle the foot carries more than the contact
     threshold; peak vertical GRF (BW); hip, knee and ankle flexion ranges (deg).
+    ``wrench``: the stride's ``PointContact.group_wrench`` when the caller has it already.
     """
     names = pred.skeleton.dof_names
     BW = pred.body_weight
-    wrench = pred.contact.group_wrench(stride.q, stride.controls[pred.contact.name])
+    if wrench is None:
+        wrench = pred.contact.group_wrench(stride.q, stride.controls[pred.contact.name])
     lead = pred.config.leading
     other = next(s for s in SIDES if s != lead)
     x = pred.contact.positions_at(stride.q)  # (3, M, P)
