@@ -2,9 +2,11 @@
 
     python scripts/walk_studies.py ablation configs/walk_sagittal.yaml [--out DIR]
     python scripts/walk_studies.py mesh configs/walk_sagittal.yaml --nodes 12 24 36 48
+    python scripts/walk_studies.py weights configs/walk_sagittal.yaml
 
 ablation: effort only -> + passive joint moments -> + actuator dynamics -> + foot distance
-(the shipped physiology) -> + a mesh twice as fine. mesh: the shipped config at several mesh
+-> + the passive moments' cost -> + the accelerations' cost (the shipped physiology) -> + a
+mesh twice as fine. mesh: the shipped config at several mesh
 sizes. Every row is ``predyn predict`` of the config with the row's keys changed (printed), its
 folder kept under DIR, and its gait validated against the packaged normative data
 (``predyn compare``). Prints a table and ends with one JSON line.
@@ -25,12 +27,18 @@ from predyn.tasks.walk import run as walk
 #: Cumulative rows of the ablation: (label, keys set on top of the previous row).
 ABLATION = (
     ("effort only", {"passive_moments.scale": 0.0, "actuators.time_constant": 0.0,
-                     "contact.min_foot_distance": 0.0}),
+                     "contact.min_foot_distance": 0.0, "measure.passive_weight": 0.0,
+                     "measure.acceleration_weight": 0.0}),
     ("+ passive moments", {"passive_moments.scale": 1.0}),
     ("+ actuator dynamics", {"actuators.time_constant": 0.035}),
     ("+ foot distance", {"contact.min_foot_distance": 0.05}),
+    ("+ passive-moment cost", {"measure.passive_weight": 3.0}),
+    ("+ acceleration cost", {"measure.acceleration_weight": 0.01}),
     ("+ mesh x2", {"transcription.nodes": "x2"}),
 )
+
+#: The weights study's grid: measure.passive_weight x measure.acceleration_weight.
+WEIGHTS = ((0.0, 1.0, 3.0), (0.0, 0.01, 0.03))
 
 
 def with_keys(data: dict, keys: dict[str, object], file: str) -> dict:
@@ -71,7 +79,7 @@ def validation_figures(out: Path) -> dict[str, object]:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("study", choices=("ablation", "mesh"))
+    ap.add_argument("study", choices=("ablation", "mesh", "weights"))
     ap.add_argument("config", type=Path)
     ap.add_argument("--nodes", type=int, nargs="+", default=[12, 24, 36, 48])
     ap.add_argument("--out", type=Path, default=Path("out/walk_studies"))
@@ -83,6 +91,10 @@ def main(argv: list[str] | None = None) -> int:
         for label, change in ABLATION:
             keys = {**keys, **change}
             rows.append((label, dict(keys)))
+    elif args.study == "weights":
+        rows = [(f"passive {p:g}, accel. {a:g}", {"measure.passive_weight": p,
+                                                  "measure.acceleration_weight": a})
+                for p in WEIGHTS[0] for a in WEIGHTS[1]]
     else:
         rows = [(f"{n} intervals", {"transcription.nodes": n}) for n in args.nodes]
     results = []
@@ -96,7 +108,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{label:22s} {'ok ' if row['converged'] else 'NOT'} it {row['iterations']:4d} "
               f"{row['wall_s']:7.1f} s  effort {row['effort']:.4f}  within 2 SD "
               f"{100 * row['within_2sd']:5.1f} %  r " + " ".join(
-                  f"{n} {v:.2f}" for n, v in corr.items()), flush=True)
+                  f"{n} {v:.2f}" for n, v in corr.items())
+              + "  pelvis tilt / hip range, ankle max (deg) " + " / ".join(
+                  f"{row['features'].get(n, float('nan')):.1f}" for n in (
+                      "pelvic_tilt_range", "hip_flexion_range", "ankle_stance_dorsiflexion")),
+              flush=True)
     print(json.dumps({"study": args.study, "config": str(args.config), "rows": results}))
     return 0
 

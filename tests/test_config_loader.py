@@ -169,8 +169,8 @@ def test_values_the_schema_refuses(tmp_path, old, new, key, expected):
     ("mass: 75.0", "mass: .nan", "subject.mass", "finite"),
     ("clearance: 0.015", "clearance: 0.015\n  force_regularization: .inf",
      "contact.force_regularization", "finite"),
-    ("measure: effort", "measure: effort\nloads: [{segment: torso, mass: .nan}]",
-     "loads.0.mass", "finite"),
+    ("transcription: {nodes: 20}",
+     "transcription: {nodes: 20}\nloads: [{segment: torso, mass: .nan}]", "loads.0.mass", "finite"),
     ("model: ../models/sagittal.urdf", "model: 5", "model", "string"),
     ("model: ../models/sagittal.urdf", "model: {kind: human}", "model.kind", "'human55'"),
 ])

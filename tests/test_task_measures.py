@@ -148,3 +148,68 @@ def test_excitation_square_makes_node_to_midpoint_zigzag_expensive(pendulum):
     assert e_zig > 4 * t_zig  # h = 25 ms, t_a = 35 ms
     assert _measure_value(pendulum, ExcitationSquare(time_constant=0.07), zigzag, T,
                           nodes) > 3 * e_zig
+
+
+def _motion_value(pendulum, measure, q_of_t, T: float, nodes: int) -> float:
+    """J of a measure on a prescribed pendulum motion q(t) = sin-like (zero torque)."""
+    import casadi as ca
+
+    problem = Problem(pendulum, Horizon.fixed(T), measure)
+
+    def guess(t):
+        q, v, a = q_of_t(t)
+        return {"q": q[None, :], "v": v[None, :], "a": a[None, :],
+                "tau": np.zeros((1, t.size))}
+
+    nlp = HermiteSimpson(nodes).transcribe(problem, guess)
+    return float(ca.Function("f", [nlp.x], [nlp.f])(nlp.x0)) * nlp.info["objective_nominal"]
+
+
+def test_acceleration_square_integral_of_a_known_motion(pendulum):
+    """q = A sin(w t): a = -A w^2 sin(w t), so J = (A w^2 / a_ref)^2 (T/2 - sin(2wT)/(4w))."""
+    from predyn.task.measures.acceleration_square import (
+        REFERENCE_ACCELERATION,
+        AccelerationSquare,
+    )
+
+    A, w, T = 0.5, 6.0, 0.6
+    motion = lambda t: (A * np.sin(w * t), A * w * np.cos(w * t),  # noqa: E731
+                        -A * w**2 * np.sin(w * t))
+    J = _motion_value(pendulum, AccelerationSquare(), motion, T, 60)
+    exact = (A * w**2 / REFERENCE_ACCELERATION) ** 2 * (T / 2 - np.sin(2 * w * T) / (4 * w))
+    assert J == pytest.approx(exact, rel=1e-5)
+    assert _motion_value(pendulum, AccelerationSquare(weights=[0.0]), motion, T, 60) == 0.0
+    with pytest.raises(ValueError, match=">= 0"):
+        AccelerationSquare(weights=[-1.0])
+
+
+def test_passive_moment_square_counts_the_stretched_joint_not_its_damping():
+    """At a range end the elastic passive moment costs (tau_el / tau_max)^2 per second; the
+    damping (a moment of speed alone) costs nothing."""
+    import casadi as ca
+
+    from predyn.skeleton.passive import PassiveJoint, PassiveMomentModel
+    from predyn.task.measures.passive_moment_square import PassiveMomentSquare
+
+    # the ankle's published limit torque (dorsiflexion +) and PredSim's damping
+    ankle = PassiveJoint("ankle", -2.03, 38.11, 0.18, -12.12, -0.74, 0.52, damping=0.1)
+    model = PassiveMomentModel(["free", "ankle"], [ankle])
+    measure = PassiveMomentSquare(model, [np.inf, 250.0])
+
+    class Traj:  # the two things the measure reads, on 3 points of a 1 s horizon
+        n_points, v = 3, ca.DM.zeros(2, 3)
+        q = ca.DM([[0.0, 0.0, 0.0], [0.6, 0.6, 0.6]])
+
+        @staticmethod
+        def integrate(row):
+            return ca.sum2(row) / 3.0
+
+    tau = float(ankle.moment(0.6, 0.0))
+    assert tau < -2.03  # past theta2 = 0.52 rad the limit torque plantarflexes (restores)
+    assert float(measure.expression(Traj)) == pytest.approx((tau / 250.0) ** 2, rel=1e-12)
+    Traj.v = ca.DM([[5.0] * 3, [10.0] * 3])  # speed changes the damping moment only
+    assert float(measure.expression(Traj)) == pytest.approx((tau / 250.0) ** 2, rel=1e-12)
+    Traj.q = ca.DM.zeros(2, 3)  # mid-range: the exponentials are near zero
+    assert float(measure.expression(Traj)) < 1e-4 * (tau / 250.0) ** 2
+    with pytest.raises(ValueError, match="torque limits"):
+        PassiveMomentSquare(model, [250.0])

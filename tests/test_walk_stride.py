@@ -57,9 +57,11 @@ def test_the_symmetric_stride_reproduces_the_step_and_a_brace_holds(tmp_path) ->
     a = json.loads((stride_dir / "summary.json").read_text())["asymmetry"]
     assert abs(a["knee_flexion_range_deg"]["symmetry_index_pct"]) < 2.0
 
-    brace = walk.run(_config(tmp_path, "stride",
-                             joint_ranges={"right_knee_flexion": [0.0, 20.0]}), brace_dir,
-                     log=None)
+    # the braced walk of the same person, started from the unbraced one (from the pattern,
+    # IPOPT ends at a locally infeasible point with the passive-moment and acceleration cost)
+    brace = walk.predict(_config(tmp_path, "stride",
+                                 joint_ranges={"right_knee_flexion": [0.0, 20.0]}), brace_dir,
+                         start=stride).solution
     assert brace.converged
     knee = np.degrees(brace.q[brace.dof_names.index("right_knee_flexion")])
     assert knee.min() >= -1e-6 and knee.max() <= 20.0 + 1e-6

@@ -6,6 +6,7 @@ schema's ``measure`` accepts every registered kind, and ``tests/test_task_contra
 checks every registered measure.
 """
 
+from predyn.task.measures.acceleration_square import AccelerationSquare
 from predyn.task.measures.base import MeasureConfig, PerformanceMeasure, WeightedSum
 from predyn.task.measures.constant import Constant
 from predyn.task.measures.excitation_square import ExcitationSquare
@@ -20,7 +21,8 @@ MEASURES: dict[str, type[PerformanceMeasure]] = {
     "min-time": MinimumTime,
     "constant": Constant,
     "excitation-square": ExcitationSquare,
+    "acceleration-square": AccelerationSquare,
 }
 
-__all__ = ["MEASURES", "Constant", "ExcitationSquare", "MeasureConfig", "MinMax",
-           "MinimumTime", "PerformanceMeasure", "TorqueSquare", "WeightedSum"]
+__all__ = ["MEASURES", "AccelerationSquare", "Constant", "ExcitationSquare", "MeasureConfig",
+           "MinMax", "MinimumTime", "PerformanceMeasure", "TorqueSquare", "WeightedSum"]

@@ -106,6 +106,15 @@ class LibraryGait:
         return sum(g * g for g in gaps) ** 0.5 if max(gaps) <= 1.0 + 1e-9 else None
 
 
+    def solved_for(self, pred: WalkPrediction) -> bool:
+        """Whether the entry solves this very task: the same task (distance 0), on its own
+        ground, under the same measure (other weights make another optimum). Only then do
+        its IPOPT multipliers belong to the task's NLP."""
+        return (not pred.is_stride and self.same_ground(pred.contact.ground.describe())
+                and self.distance(pred) == 0.0
+                and self.solution.summary.get("measure") == pred.problem.measure.name)
+
+
 def entries(library: Path = LIBRARY) -> list[LibraryGait]:
     """Every gait of the library (folders with a ``solution.npz``), sorted by name."""
     if not library.is_dir():

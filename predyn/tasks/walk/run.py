@@ -55,6 +55,7 @@ from predyn.task import (
     Bounds,
     ExcitationSquare,
     Horizon,
+    PerformanceMeasure,
     Problem,
     TorqueSquare,
     WeightedSum,
@@ -71,6 +72,8 @@ from predyn.task.contact import (
     ground_from_description,
 )
 from predyn.task.loads import PointLoad, add_loads
+from predyn.task.measures.acceleration_square import AccelerationSquare
+from predyn.task.measures.passive_moment_square import PassiveMomentSquare
 from predyn.task.passive import PassiveMoments
 from predyn.task.symmetry import MirrorSymmetry, Periodicity
 from predyn.tasks.walk import library as gait_library
@@ -268,16 +271,6 @@ def build(cfg: WalkConfig, out: Path | None = None,
     narrow_joint_ranges(skeleton, bounds, cfg.joint_ranges, file, twins=not stride)
     weights = joint_weights(skeleton, actuated, cfg.measure_config().joint_weights, file,
                             twins=not stride)
-    effort = effort_measure(cfg, weights)
-    measure = effort
-    if cfg.contact.force_regularization > 0:
-        # The effort and the force term both in seconds: summed as they are, so that the
-        # measure (and its optimum) does not depend on the initial guess through per-term
-        # nominals; an unnormalized torque-square (N^2 m^2 s) still needs them.
-        measure = WeightedSum([(1.0, effort),
-                               (cfg.contact.force_regularization, ContactForceSquare(
-                                   contact, cfg.contact.force_time_constant))],
-                              normalize_terms=not effort.normalize)
     forces = [contact]
     passive = None
     if cfg.passive_moments.scale > 0:
@@ -291,6 +284,22 @@ def build(cfg: WalkConfig, out: Path | None = None,
         bounds.q_lower, bounds.q_upper = passive.model.holdable_range(
             bounds.q_lower, bounds.q_upper, skeleton.effort_limits)
         forces.append(passive)
+    effort = effort_measure(cfg, weights)
+    # Every term in seconds: summed as they are, so that the measure (and its optimum) does
+    # not depend on the initial guess through per-term nominals; an unnormalized
+    # torque-square (N^2 m^2 s) still needs them.
+    terms: list[tuple[float, PerformanceMeasure]] = [(1.0, effort)]
+    if cfg.contact.force_regularization > 0:
+        terms.append((cfg.contact.force_regularization,
+                      ContactForceSquare(contact, cfg.contact.force_time_constant)))
+    mc = cfg.measure_config()
+    if passive is not None and mc.passive_weight > 0:
+        terms.append((mc.passive_weight,
+                      PassiveMomentSquare(passive.model, skeleton.effort_limits)))
+    if mc.acceleration_weight > 0:
+        terms.append((mc.acceleration_weight, AccelerationSquare()))
+    measure = (effort if len(terms) == 1
+               else WeightedSum(terms, normalize_terms=not effort.normalize))
     problem = Problem(skeleton, Horizon.fixed(2 * step_time if stride else step_time),
                       measure, constraints,
                       forces=forces, actuated=actuated, bounds=bounds)
@@ -563,8 +572,8 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
             # the entry's multipliers only for the entry's own task: for a nearby one IPOPT's
             # own estimate starts better (1.4 m/s: 20 iterations, 14 s, against 24, 22 s
             # with them; docs/walking.md, Speed)
-            own_task = same_nlp and gait.distance(pred) == 0.0
-            multipliers = gait_library.library_multipliers(gait) if own_task else None
+            multipliers = (gait_library.library_multipliers(gait) if gait.solved_for(pred)
+                           else None)
             scales = gait_library.library_scale_guess(pred, gait) if same_nlp else None
             if scales is not None:
                 # the NLP of the entry (and its multipliers): scaled from the same guess

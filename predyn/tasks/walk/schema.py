@@ -142,6 +142,11 @@ class WalkMeasureConfig(Strict):
 
     kind: Literal["effort", "torque-square"] = "effort"
     joint_weights: dict[str, Weight] | None = None
+    #: weight of the elastic passive moments' cost next to the effort (each over its DOF's
+    #: torque limit, see PassiveMomentSquare; 0: passive moments are free)
+    passive_weight: Weight = 0.0
+    #: weight of the joint accelerations' cost next to the effort (see AccelerationSquare)
+    acceleration_weight: Weight = 0.0
 
 
 class WalkTranscriptionConfig(TranscriptionConfigBase):
