@@ -106,15 +106,17 @@ def test_the_shipped_configs_find_their_shipped_entries() -> None:
                      "walk_slope": ("human55_walk_1.3", False)}
 
 
-def test_an_entry_solves_only_its_own_task_under_its_own_measure(library,
+def test_an_entry_s_multipliers_apply_only_under_its_own_measure(library,
                                                                  tmp_path: Path) -> None:
-    """Its multipliers go to its own task only: not to a nearby speed, nor to the same task
-    under other measure weights (another optimum, whose multipliers these are not)."""
+    """Its multipliers go to tasks of its NLP (its own, a nearby speed), not to the same task
+    under other measure weights (another optimum, whose multipliers these are not), nor to
+    another ground."""
     lib, _ = library
     (entry,) = gait_library.entries(lib)
-    for changes, own in (({}, True), ({"speed": 1.35}, False),
-                         ({"measure": {"kind": "effort", "passive_weight": 1.0,
-                                       "acceleration_weight": 0.01}}, False)):
+    for changes, applies in (({}, True), ({"speed": 1.35}, True),
+                             ({"measure": {"kind": "effort", "passive_weight": 1.0,
+                                           "acceleration_weight": 0.01}}, False),
+                             ({"ground": {"kind": "incline", "angle": 5.0}}, False)):
         pred = walk.build(load_config(_config(tmp_path, "t", **changes)), tmp_path / "o",
                           log=None)
-        assert entry.solved_for(pred) is own, changes
+        assert entry.multipliers_apply(pred) is applies, changes

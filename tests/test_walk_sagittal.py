@@ -286,3 +286,23 @@ def test_compare_on_the_walk(result, capsys) -> None:
     assert not rows["shoulder_abduction_max"]["available"]
     assert "no DOF" in rows["shoulder_abduction_max"]["reason"]
     assert res["summary"]["features_judged"] >= 20
+
+
+def test_mesh_refinement_solves_the_fine_mesh_s_own_nlp(tmp_path: Path) -> None:
+    """``first_nodes``: the coarse mesh first, then the config's mesh warm from it; the same
+    optimum as the fine mesh solved directly (both scaled from the pattern), in fewer
+    iterations on the fine mesh, and the coarse solution kept beside the result."""
+    def cfg(name: str, **transcription: object):
+        data = sagittal_walk_data(16, solver=SMALL_WALK_SOLVER)
+        data["transcription"] = {"nodes": 16, **transcription}
+        return load_config(write_config(tmp_path, data, f"{name}.yaml"))
+
+    direct = walk.run(cfg("direct"), tmp_path / "direct", log=None)
+    refined = walk.run(cfg("refined", first_nodes=8), tmp_path / "refined", log=None)
+    assert direct.converged and refined.converged
+    assert refined.summary["start"] == "refined from 8 intervals"
+    assert refined.summary["nodes"] == 16
+    coarse = Solution.load(tmp_path / "refined" / walk.COARSE_DIR)
+    assert coarse.summary["nodes"] == 8 and coarse.converged
+    assert refined.objective == pytest.approx(direct.objective, rel=1e-3)
+    assert refined.iterations < direct.iterations

@@ -106,12 +106,11 @@ class LibraryGait:
         return sum(g * g for g in gaps) ** 0.5 if max(gaps) <= 1.0 + 1e-9 else None
 
 
-    def solved_for(self, pred: WalkPrediction) -> bool:
-        """Whether the entry solves this very task: the same task (distance 0), on its own
-        ground, under the same measure (other weights make another optimum). Only then do
-        its IPOPT multipliers belong to the task's NLP."""
+    def multipliers_apply(self, pred: WalkPrediction) -> bool:
+        """Whether the entry's IPOPT multipliers belong to the task's NLP: a step on the
+        entry's own ground under the same measure (other weights make another optimum, whose
+        multipliers these are not); the task's numbers (speed, step, subject) may differ."""
         return (not pred.is_stride and self.same_ground(pred.contact.ground.describe())
-                and self.distance(pred) == 0.0
                 and self.solution.summary.get("measure") == pred.problem.measure.name)
 
 

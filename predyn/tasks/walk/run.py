@@ -554,6 +554,10 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
     ``cold``: ignore the gait library (``initial_guess: library`` starts as ``sagittal``).
     """
     t0 = time.perf_counter()
+    first_nodes = cfg.transcription.first_nodes
+    if first_nodes is not None and first_nodes < cfg.transcription.nodes:
+        return refine(cfg, run(coarse_config(cfg, first_nodes), Path(out) / COARSE_DIR,
+                               log=log, cold=cold), out, log, t0, cold)
     pred = build(cfg, out, log=log)
     pred.study.name = f"{pred.skeleton.nv}-DOF model"  # names the stage in the progress
     guess = kinematic_guess(pred)
@@ -569,11 +573,11 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
             # on another ground the entry's motion is a start, but its multipliers and
             # scales belong to another NLP (and a stride's NLP is not a step's)
             same_nlp = gait.same_ground(pred.contact.ground.describe()) and not pred.is_stride
-            # the entry's multipliers only for the entry's own task: for a nearby one IPOPT's
-            # own estimate starts better (1.4 m/s: 20 iterations, 14 s, against 24, 22 s
-            # with them; docs/walking.md, Speed)
-            multipliers = (gait_library.library_multipliers(gait) if gait.solved_for(pred)
-                           else None)
+            # the entry's multipliers for a task of its NLP and measure, nearby ones too: 1.4
+            # m/s with them 24 iterations, 24 s; without, IPOPT stalled at the optimum and
+            # restarted (60 iterations, 109 s; docs/walking.md, Speed)
+            multipliers = (gait_library.library_multipliers(gait)
+                           if gait.multipliers_apply(pred) else None)
             scales = gait_library.library_scale_guess(pred, gait) if same_nlp else None
             if scales is not None:
                 # the NLP of the entry (and its multipliers): scaled from the same guess
@@ -605,6 +609,46 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
             print("[stage] sagittal stage did not converge; starting from the pattern",
                   file=log)
     step = solve_from(pred, guess, out, log)
+    step, _ = postprocess(pred, step, out, t0)
+    return step
+
+
+#: Subfolder of a walk's output with the solution on the coarse mesh of a mesh refinement.
+COARSE_DIR = "coarse"
+
+
+def coarse_config(cfg: WalkConfig, nodes: int) -> WalkConfig:
+    """The config on ``nodes`` intervals, without mesh refinement."""
+    coarse = cfg.model_copy(update={"transcription": cfg.transcription.model_copy(
+        update={"nodes": nodes, "first_nodes": None})})
+    coarse._source = config_path(cfg)
+    return coarse
+
+
+def refine(cfg: WalkConfig, coarse: Solution, out: Path, log: TextIO | None,
+           t0: float, cold: bool = False) -> Solution:
+    """The config's mesh solved warm from the solution on a coarser one (mesh refinement).
+
+    The fine NLP takes its scales from the kinematic pattern, as a cold solve of the config
+    from the pattern does, so both solve the same NLP. Measured on the sagittal walk at 50
+    intervals (docs/walking.md, Speed): from 20 intervals 49 + 20 iterations, 5.3 s, the
+    same optimum as the direct solve (261 iterations, 22-28 s). A coarse solve that did not
+    converge is not a start: the config's mesh is then solved from the config's own start.
+    """
+    if not coarse.converged:
+        if log is not None:
+            print("[refine] the coarse mesh did not converge; solving the mesh directly",
+                  file=log)
+        return run(coarse_config(cfg, cfg.transcription.nodes), out, log=log, cold=cold)
+    pred = build(cfg, out, log=log)
+    pred.study.name = f"{pred.skeleton.nv}-DOF model, {cfg.transcription.nodes} intervals"
+    if log is not None:
+        print(f"[refine] {coarse.summary.get('nodes')} intervals solved; now "
+              f"{cfg.transcription.nodes}, warm from that solution", file=log)
+    pred.study = with_scales_of(pred.study, ground_start(pred, kinematic_guess(pred)))
+    step = pred.study.solve(ground_start(pred, coarse.resampled_guess(pred.horizon_time)),
+                            warm_start=True, keep_failed=out)
+    step.summary["start"] = f"refined from {coarse.summary.get('nodes')} intervals"
     step, _ = postprocess(pred, step, out, t0)
     return step
 

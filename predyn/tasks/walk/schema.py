@@ -161,6 +161,9 @@ class WalkTranscriptionConfig(TranscriptionConfigBase):
     #: least scale of each torque and its equation-of-motion row, as a fraction of the
     #: torque limit (HermiteSimpson's torque_scale_floor)
     torque_scale_floor: Annotated[Real, Field(ge=1e-3, le=1.0)] = 1e-3
+    #: mesh refinement: solve on this many intervals first (from the config's start), then
+    #: on ``nodes`` warm from that solution (None: on ``nodes`` at once; docs/walking.md)
+    first_nodes: Annotated[Count, Field(ge=4, le=200)] | None = None
 
 
 class WalkSolverConfig(SolverConfigBase):
