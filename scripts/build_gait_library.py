@@ -11,6 +11,9 @@ Each entry is the best solution found of its config's problem among its starts (
   config's problem (arms free) solved warm from that. The iterates of a 55-DOF solve raise
   the arms early and keep them up; hanging arms are a better optimum of the same problem
   (lower objective), which this continuation reaches. Nothing of it stays in the problem.
+- ``pelvis-held``: as ``arms-down``, with the pelvis rotation held to -10..10 deg (declared)
+  and then released: the 55-DOF optimum turns the whole body about the stance hip by ~40 deg
+  each way (docs/walking.md, Results); this looks for a lower optimum without that turn.
 - ``via-stride``: from the best so far (or the current entry), the full gait cycle without the
   mirror symmetry (``task: stride``, twice the intervals) solved warm from that step and its
   mirror image, then the step solved warm from the stride's first half. The stride has more
@@ -52,7 +55,7 @@ from predyn.tasks.walk.run import STAIR_FIRST_RISE
 
 ROOT = Path(__file__).resolve().parents[1]
 #: every start this script knows (see the docstring)
-STARTS = ("cold", "library", "arms-down", "via-stride", "level-first", "from")
+STARTS = ("cold", "library", "arms-down", "pelvis-held", "via-stride", "level-first", "from")
 #: library name -> (config it is solved from, its starts in order; see the docstring)
 GAITS = {"human55_walk_1.3": (ROOT / "configs" / "walk.yaml",
                               ("cold", "library", "arms-down", "via-stride")),
@@ -60,6 +63,8 @@ GAITS = {"human55_walk_1.3": (ROOT / "configs" / "walk.yaml",
                                 ("level-first", "library"))}
 #: the declared arm ranges of the arms-down continuation (deg; each applies to both sides)
 ARMS_DOWN = {"left_shoulder_abduction": [-10.0, 30.0], "left_elbow_flexion": [0.0, 60.0]}
+#: the declared pelvis rotation range of the pelvis-held continuation (deg)
+PELVIS_HELD = {"pelvis_rotation": [-10.0, 10.0]}
 
 
 def warm(config: Path, start: Solution, out: Path, joint_ranges: dict | None = None,
@@ -199,9 +204,12 @@ def main(argv: list[str] | None = None) -> int:
                             else None)
                     if base is not None:
                         record(start, via_stride(config, base, out), out, t0)
-                elif start == "arms-down" and runs:
+                elif start in ("arms-down", "pelvis-held") and runs:
                     base = Solution.load(min(runs.values())[1])
-                    held = warm(config, base, Path(tmp) / "held", ARMS_DOWN)
+                    held = warm(config, base, Path(tmp) / "held",
+                                ARMS_DOWN if start == "arms-down" else PELVIS_HELD)
+                    print(f"[{start}] held: {held.status}, {held.iterations} it, objective "
+                          f"{held.objective:.5f}", flush=True)
                     if held.converged:
                         record(start, warm(config, held, out), out, t0)
             if not runs:

@@ -629,11 +629,14 @@ def refine(cfg: WalkConfig, coarse: Solution, out: Path, log: TextIO | None,
            t0: float, cold: bool = False) -> Solution:
     """The config's mesh solved warm from the solution on a coarser one (mesh refinement).
 
-    The fine NLP takes its scales from the kinematic pattern, as a cold solve of the config
-    from the pattern does, so both solve the same NLP. Measured on the sagittal walk at 50
-    intervals (docs/walking.md, Speed): from 20 intervals 49 + 20 iterations, 5.3 s, the
-    same optimum as the direct solve (261 iterations, 22-28 s). A coarse solve that did not
-    converge is not a start: the config's mesh is then solved from the config's own start.
+    The fine NLP takes its scales from the kinematic pattern, as a cold solve of a config
+    that starts from the pattern does (the sagittal walk), so both solve the same NLP; a
+    config with another start (a sagittal stage, the library) scales its direct solve from
+    that start instead, and the two NLPs differ in their scaling. Measured on the sagittal
+    walk at 50 intervals (docs/walking.md, Speed): from 20 intervals 49 + 20 iterations,
+    5.3 s, the same optimum as the direct solve (261 iterations, 22-28 s). A coarse solve
+    that did not converge is not a start: the config's mesh is then solved from the config's
+    own start.
     """
     if not coarse.converged:
         if log is not None:
