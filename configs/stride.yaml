@@ -17,7 +17,11 @@ contact:
   schedule: {foot_flat: 0.08, heel_off: 0.31, toe_off: 0.60}
   clearance: 0.015
   min_foot_distance: 0.05   # m, every left-foot point left of every right-foot point
-measure: effort     # integral of sum (tau_i / tau_max_i)^2
+# The performance measure: the effort of the actuators, plus what stretched tissue and fast
+# segment motions cost (PredSim's passive-torque and acceleration terms, Falisse et al. 2019;
+# docs/walking.md "Physiology"): passive moments are not free, a trunk rocking about the hips
+# is not either.
+measure: {kind: effort, passive_weight: 3.0, acceleration_weight: 0.01}
 # Physiology (docs/walking.md, "Physiology"): passive joint moments in the equations of
 # motion (Riener & Edrich legs, Anderson & Pandy limit torques, PredSim damping), first-order
 # torque actuators whose excitations the effort counts (t_a = 35 ms), and legs that cannot

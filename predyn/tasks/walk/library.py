@@ -84,9 +84,15 @@ class LibraryGait:
     def same_ground(self, task: dict) -> bool:
         """Whether the task walks on the entry's very ground (then the entry's NLP is the
         task's, and its multipliers and scales apply); a stair's position is the guess's."""
+        return self.same_ground_of(self.ground, task)
+
+    @staticmethod
+    def same_ground_of(solved: dict, task: dict) -> bool:
+        """Whether two ground descriptions (``Ground.describe()``) are the same ground but
+        for a stair's position."""
         def key(d: dict) -> dict:
             return {k: v for k, v in d.items() if k != "start"} | {"kind": d.get("kind", "flat")}
-        return key(self.ground) == key(task)
+        return key(solved) == key(task)
 
     def distance(self, pred: WalkPrediction) -> float | None:
         """How far the task is from this entry (dimensionless), None if it does not match."""
