@@ -49,8 +49,6 @@ import numpy as np
 from predyn.config import load_config
 from predyn.config.loader import config_from_data, read_yaml
 from predyn.solution import Solution
-from predyn.task.contact import ground_from_description
-from predyn.tasks.walk import library as gait_library
 from predyn.tasks.walk import run as walk
 from predyn.tasks.walk.library import LIBRARY, MULTIPLIERS, SCALES, entries
 from predyn.tasks.walk.run import STAIR_FIRST_RISE
@@ -84,10 +82,7 @@ def warm(config: Path, start: Solution, out: Path, joint_ranges: dict | None = N
     # a start on the config's very ground keeps it (a stair placed again under the start's
     # feet lies a few mm elsewhere: then the polish's NLP is not the one `predyn predict`
     # builds from the entry, which keeps the entry's stair, and it does not start at once)
-    own = start.summary.get("ground")
-    kept = (ground_from_description(own) if ground is None and own is not None
-            and gait_library.LibraryGait.same_ground_of(own, pred.contact.ground.describe())
-            else None)
+    kept = walk.own_ground(pred, start.summary.get("ground")) if ground is None else None
     step = pred.study.solve(walk.ground_start(pred, guess, kept), warm_start=True,
                             keep_failed=out)
     step, _ = walk.postprocess(pred, step, out, time.perf_counter())

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from predyn.config import load_config
+from predyn.task.contact import same_ground
 from predyn.tasks.walk import library as gait_library
 from predyn.tasks.walk import run as walk
 from tests.conftest import SMALL_WALK_SOLVER, sagittal_walk_data, write_config
@@ -87,9 +88,9 @@ def test_a_stair_starts_only_from_a_stair_of_a_near_rise(library) -> None:
     assert entry.ground_gap(stair | {"rise": 0.19}) == pytest.approx(0.02 / 0.05)
     assert entry.ground_gap(stair | {"rise": 0.25}) > 1.0  # beyond the gap: no match
     assert entry.ground_gap({"kind": "flat", "level": 0.0}) is None
-    assert entry.same_ground(stair | {"start": 0.4})
-    assert not entry.same_ground(stair | {"rise": 0.19})
-    assert level.same_ground({"kind": "flat", "level": 0.0})
+    assert same_ground(entry.ground, stair | {"start": 0.4})
+    assert not same_ground(entry.ground, stair | {"rise": 0.19})
+    assert same_ground(level.ground, {"kind": "flat", "level": 0.0})
 
 
 def test_the_shipped_configs_find_their_shipped_entries() -> None:
@@ -100,7 +101,7 @@ def test_the_shipped_configs_find_their_shipped_entries() -> None:
     for name in ("walk", "stair_step", "walk_slope"):
         pred = walk.build(load_config(root / f"{name}.yaml"), None, log=None)
         gait = gait_library.nearest(pred)
-        found[name] = (gait.folder.name, gait.same_ground(pred.contact.ground.describe()))
+        found[name] = (gait.folder.name, gait.same_nlp(pred))
     assert found == {"walk": ("human55_walk_1.3", True),
                      "stair_step": ("human55_stair_0.17", True),
                      "walk_slope": ("human55_walk_1.3", False)}

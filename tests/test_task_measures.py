@@ -102,13 +102,20 @@ def test_weighted_sum_of_measures(pendulum, true_motion):
     assert np.max(np.abs(sol.tau)) > np.max(np.abs(ts_only.tau))
 
 
-def _measure_value(pendulum, measure, tau_of_t, T: float, nodes: int) -> float:
+def _measure_value(pendulum, measure, tau_of_t, T: float, nodes: int,
+                   motion=None) -> float:
+    """J of a measure on a prescribed pendulum trajectory: torque tau_of_t(t) (None: 0) and
+    motion(t) -> (q, v, a) (None: at rest)."""
     import casadi as ca
 
     problem = Problem(pendulum, Horizon.fixed(T), measure)
-    nlp = HermiteSimpson(nodes).transcribe(problem, lambda t: {
-        "q": 0 * t[None, :], "v": 0 * t[None, :], "a": 0 * t[None, :],
-        "tau": tau_of_t(t)[None, :]})
+
+    def guess(t):
+        q, v, a = motion(t) if motion is not None else (0 * t, 0 * t, 0 * t)
+        tau = tau_of_t(t) if tau_of_t is not None else np.zeros(t.size)
+        return {"q": q[None, :], "v": v[None, :], "a": a[None, :], "tau": tau[None, :]}
+
+    nlp = HermiteSimpson(nodes).transcribe(problem, guess)
     return float(ca.Function("f", [nlp.x], [nlp.f])(nlp.x0)) * nlp.info["objective_nominal"]
 
 
@@ -150,21 +157,6 @@ def test_excitation_square_makes_node_to_midpoint_zigzag_expensive(pendulum):
                           nodes) > 3 * e_zig
 
 
-def _motion_value(pendulum, measure, q_of_t, T: float, nodes: int) -> float:
-    """J of a measure on a prescribed pendulum motion q(t) = sin-like (zero torque)."""
-    import casadi as ca
-
-    problem = Problem(pendulum, Horizon.fixed(T), measure)
-
-    def guess(t):
-        q, v, a = q_of_t(t)
-        return {"q": q[None, :], "v": v[None, :], "a": a[None, :],
-                "tau": np.zeros((1, t.size))}
-
-    nlp = HermiteSimpson(nodes).transcribe(problem, guess)
-    return float(ca.Function("f", [nlp.x], [nlp.f])(nlp.x0)) * nlp.info["objective_nominal"]
-
-
 def test_acceleration_square_integral_of_a_known_motion(pendulum):
     """q = A sin(w t): a = -A w^2 sin(w t), so J = (A w^2 / a_ref)^2 (T/2 - sin(2wT)/(4w))."""
     from predyn.task.measures.acceleration_square import (
@@ -175,10 +167,11 @@ def test_acceleration_square_integral_of_a_known_motion(pendulum):
     A, w, T = 0.5, 6.0, 0.6
     motion = lambda t: (A * np.sin(w * t), A * w * np.cos(w * t),  # noqa: E731
                         -A * w**2 * np.sin(w * t))
-    J = _motion_value(pendulum, AccelerationSquare(), motion, T, 60)
+    J = _measure_value(pendulum, AccelerationSquare(), None, T, 60, motion)
     exact = (A * w**2 / REFERENCE_ACCELERATION) ** 2 * (T / 2 - np.sin(2 * w * T) / (4 * w))
     assert J == pytest.approx(exact, rel=1e-5)
-    assert _motion_value(pendulum, AccelerationSquare(weights=[0.0]), motion, T, 60) == 0.0
+    assert _measure_value(pendulum, AccelerationSquare(weights=[0.0]), None, T, 60,
+                          motion) == 0.0
     with pytest.raises(ValueError, match=">= 0"):
         AccelerationSquare(weights=[-1.0])
 

@@ -301,6 +301,8 @@ def test_mesh_refinement_solves_the_fine_mesh_s_own_nlp(tmp_path: Path) -> None:
     refined = walk.run(cfg("refined", first_nodes=8), tmp_path / "refined", log=None)
     assert direct.converged and refined.converged
     assert refined.summary["start"] == "refined from 8 intervals"
+    assert json.loads((tmp_path / "refined" / "summary.json").read_text())["start"] == (
+        "refined from 8 intervals")
     assert refined.summary["nodes"] == 16
     coarse = Solution.load(tmp_path / "refined" / walk.COARSE_DIR)
     assert coarse.summary["nodes"] == 8 and coarse.converged

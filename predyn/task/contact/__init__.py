@@ -23,10 +23,12 @@ from predyn.task.contact.ground import (
     InclinedPlane,
     Stairs,
     ground_from_description,
+    same_ground,
 )
 from predyn.task.contact.regularization import ContactForceSquare
 from predyn.task.contact.schedule import ContactSchedule
 
 __all__ = ["POSITION_SCALE", "ContactForceSquare", "ContactPoint", "ContactSchedule",
            "FlatGround", "Ground", "InclinedPlane", "PointContact", "Separation", "Stairs",
-           "ground_from_description", "independent_rows", "point_positions"]
+           "ground_from_description", "independent_rows", "point_positions",
+           "same_ground"]

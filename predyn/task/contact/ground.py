@@ -178,6 +178,14 @@ class Stairs(Ground):
                 "count": self.count, "start": self.start, "level": self.level}
 
 
+def same_ground(a: dict[str, Any], b: dict[str, Any]) -> bool:
+    """Whether two :meth:`Ground.describe` dicts are the same ground but for where a stair
+    starts (which a walk places under its guess's feet)."""
+    def key(d: dict[str, Any]) -> dict[str, Any]:
+        return {k: v for k, v in d.items() if k != "start"} | {"kind": d.get("kind", "flat")}
+    return key(a) == key(b)
+
+
 def ground_from_description(d: dict[str, Any]) -> Ground:
     """The ground a :meth:`Ground.describe` dict stands for."""
     kind = d.get("kind", "flat")

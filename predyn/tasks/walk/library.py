@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from predyn.solution import Solution
+from predyn.task.contact import same_ground
 
 if TYPE_CHECKING:
     from predyn.tasks.walk.run import WalkPrediction
@@ -81,18 +82,11 @@ class LibraryGait:
             return abs(float(task["angle_deg"]) - float(self.ground["angle_deg"])) / MAX_ANGLE_GAP
         return None
 
-    def same_ground(self, task: dict) -> bool:
-        """Whether the task walks on the entry's very ground (then the entry's NLP is the
-        task's, and its multipliers and scales apply); a stair's position is the guess's."""
-        return self.same_ground_of(self.ground, task)
-
-    @staticmethod
-    def same_ground_of(solved: dict, task: dict) -> bool:
-        """Whether two ground descriptions (``Ground.describe()``) are the same ground but
-        for a stair's position."""
-        def key(d: dict) -> dict:
-            return {k: v for k, v in d.items() if k != "start"} | {"kind": d.get("kind", "flat")}
-        return key(solved) == key(task)
+    def same_nlp(self, pred: WalkPrediction) -> bool:
+        """Whether the task's NLP is the entry's up to the task's numbers (speed, step,
+        subject): a step on the entry's very ground (a stair's position is the guess's).
+        Then the entry's scales apply, and the entry's ground is kept."""
+        return not pred.is_stride and same_ground(self.ground, pred.contact.ground.describe())
 
     def distance(self, pred: WalkPrediction) -> float | None:
         """How far the task is from this entry (dimensionless), None if it does not match."""
@@ -111,12 +105,11 @@ class LibraryGait:
         # (a task exactly at a limit, 1.6 m/s from 1.3 m/s, matches despite rounding)
         return sum(g * g for g in gaps) ** 0.5 if max(gaps) <= 1.0 + 1e-9 else None
 
-
     def multipliers_apply(self, pred: WalkPrediction) -> bool:
-        """Whether the entry's IPOPT multipliers belong to the task's NLP: a step on the
-        entry's own ground under the same measure (other weights make another optimum, whose
-        multipliers these are not); the task's numbers (speed, step, subject) may differ."""
-        return (not pred.is_stride and self.same_ground(pred.contact.ground.describe())
+        """Whether the entry's IPOPT multipliers belong to the task's NLP: :meth:`same_nlp`
+        under the same measure (other weights make another optimum, whose multipliers these
+        are not)."""
+        return (self.same_nlp(pred)
                 and self.solution.summary.get("measure") == pred.problem.measure.name)
 
 

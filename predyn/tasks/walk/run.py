@@ -70,6 +70,7 @@ from predyn.task.contact import (
     Separation,
     Stairs,
     ground_from_description,
+    same_ground,
 )
 from predyn.task.loads import PointLoad, add_loads
 from predyn.task.measures.acceleration_square import AccelerationSquare
@@ -269,7 +270,8 @@ def build(cfg: WalkConfig, out: Path | None = None,
     bounds = Bounds.from_skeleton(skeleton, actuated,
                                   acceleration_limit=cfg.solver.acceleration_limit)
     narrow_joint_ranges(skeleton, bounds, cfg.joint_ranges, file, twins=not stride)
-    weights = joint_weights(skeleton, actuated, cfg.measure_config().joint_weights, file,
+    mc = cfg.measure_config()
+    weights = joint_weights(skeleton, actuated, mc.joint_weights, file,
                             twins=not stride)
     forces = [contact]
     passive = None
@@ -292,7 +294,6 @@ def build(cfg: WalkConfig, out: Path | None = None,
     if cfg.contact.force_regularization > 0:
         terms.append((cfg.contact.force_regularization,
                       ContactForceSquare(contact, cfg.contact.force_time_constant)))
-    mc = cfg.measure_config()
     if passive is not None and mc.passive_weight > 0:
         terms.append((mc.passive_weight,
                       PassiveMomentSquare(passive.model, skeleton.effort_limits)))
@@ -556,7 +557,7 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
     t0 = time.perf_counter()
     first_nodes = cfg.transcription.first_nodes
     if first_nodes is not None and first_nodes < cfg.transcription.nodes:
-        return refine(cfg, run(coarse_config(cfg, first_nodes), Path(out) / COARSE_DIR,
+        return refine(cfg, run(on_mesh(cfg, first_nodes), Path(out) / COARSE_DIR,
                                log=log, cold=cold), out, log, t0, cold)
     pred = build(cfg, out, log=log)
     pred.study.name = f"{pred.skeleton.nv}-DOF model"  # names the stage in the progress
@@ -572,7 +573,7 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
                       f"step {gait.step_length:.2f} m); --cold to start without it", file=log)
             # on another ground the entry's motion is a start, but its multipliers and
             # scales belong to another NLP (and a stride's NLP is not a step's)
-            same_nlp = gait.same_ground(pred.contact.ground.describe()) and not pred.is_stride
+            same_nlp = gait.same_nlp(pred)
             # the entry's multipliers for a task of its NLP and measure, nearby ones too: 1.4
             # m/s with them 24 iterations, 24 s; without, IPOPT stalled at the optimum and
             # restarted (60 iterations, 109 s; docs/walking.md, Speed)
@@ -584,7 +585,7 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
                 pred.study.transcription.scale_guess = scales
             start_guess = (stride_guess(pred, gait.solution, gait.step_length) if pred.is_stride
                            else gait_library.library_guess(pred, gait))
-            kept = ground_from_description(gait.ground) if same_nlp else None
+            kept = own_ground(pred, gait.ground) if same_nlp else None
             step = pred.study.solve(ground_start(pred, start_guess, kept), warm_start=True,
                                     keep_failed=out, multipliers=multipliers)
             step.summary["start"] = f"library:{gait.folder.name}"
@@ -617,7 +618,7 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
 COARSE_DIR = "coarse"
 
 
-def coarse_config(cfg: WalkConfig, nodes: int) -> WalkConfig:
+def on_mesh(cfg: WalkConfig, nodes: int) -> WalkConfig:
     """The config on ``nodes`` intervals, without mesh refinement."""
     coarse = cfg.model_copy(update={"transcription": cfg.transcription.model_copy(
         update={"nodes": nodes, "first_nodes": None})})
@@ -642,18 +643,28 @@ def refine(cfg: WalkConfig, coarse: Solution, out: Path, log: TextIO | None,
         if log is not None:
             print("[refine] the coarse mesh did not converge; solving the mesh directly",
                   file=log)
-        return run(coarse_config(cfg, cfg.transcription.nodes), out, log=log, cold=cold)
-    pred = build(cfg, out, log=log)
-    pred.study.name = f"{pred.skeleton.nv}-DOF model, {cfg.transcription.nodes} intervals"
+        return run(on_mesh(cfg, cfg.transcription.nodes), out, log=log, cold=cold)
     if log is not None:
         print(f"[refine] {coarse.summary.get('nodes')} intervals solved; now "
               f"{cfg.transcription.nodes}, warm from that solution", file=log)
-    pred.study = with_scales_of(pred.study, ground_start(pred, kinematic_guess(pred)))
-    step = pred.study.solve(ground_start(pred, coarse.resampled_guess(pred.horizon_time)),
-                            warm_start=True, keep_failed=out)
-    step.summary["start"] = f"refined from {coarse.summary.get('nodes')} intervals"
-    step, _ = postprocess(pred, step, out, t0)
+    step, _ = solve_warm_from(cfg, coarse, out, log, t0,
+                              label=f"refined from {coarse.summary.get('nodes')} intervals")
     return step
+
+
+def solve_warm_from(cfg: WalkConfig, start: Solution, out: Path | None, log: TextIO | None,
+                    t0: float, label: str | None = None) -> tuple[Solution, Solution]:
+    """The config solved warm from ``start`` (stretched to the step time), its NLP scaled
+    from the kinematic pattern as a cold solve from the pattern is; (step, cycle).
+    ``label``: the summary's ``start``."""
+    pred = build(cfg, out, log=log)
+    pred.study.name = f"{pred.skeleton.nv}-DOF model, {cfg.transcription.nodes} intervals"
+    pred.study = with_scales_of(pred.study, ground_start(pred, kinematic_guess(pred)))
+    step = pred.study.solve(ground_start(pred, start.resampled_guess(pred.horizon_time)),
+                            warm_start=True, keep_failed=out)
+    if label is not None:
+        step.summary["start"] = label
+    return postprocess(pred, step, out, t0)
 
 
 #: Rise (m) of the first stair of the continuation in :func:`solve_from`.
@@ -694,6 +705,14 @@ def stride_guess(pred: WalkPrediction, step: Solution, step_length: float):  # n
     shift[pred.skeleton.dof_names.index("pelvis_tx")] = step_length
     cycle = full_cycle(step, pred.mirror, shift, control_mirror(pred))
     return cycle.resampled_guess(pred.horizon_time)
+
+
+def own_ground(pred: WalkPrediction, solved: dict | None) -> Ground | None:
+    """The ground a start was solved on (its ``Ground.describe()``) when it is the walk's
+    ground: to keep for that start (:func:`ground_start`). None otherwise."""
+    if solved is None or not same_ground(solved, pred.contact.ground.describe()):
+        return None
+    return ground_from_description(solved)
 
 
 def ground_start(pred: WalkPrediction, provider,  # noqa: ANN001, ANN201 - a GuessProvider
@@ -740,12 +759,10 @@ def predict(cfg: WalkConfig, out: Path | None = None, start: Solution | None = N
         # the config's own start (sagittal stage, or the gait library) as predict runs it
         step = run(cfg, out, log=log)
         return Predicted(step, cycle=Solution.load(Path(out) / CYCLE_DIR))
+    if start is not None:
+        step, cycle = solve_warm_from(cfg, start, out, log, t0)
+        return Predicted(step, cycle=cycle)
     pred = build(cfg, out, log=log)
-    if start is None:
-        step = pred.study.solve(ground_start(pred, kinematic_guess(pred)), keep_failed=out)
-    else:
-        pred.study = with_scales_of(pred.study, ground_start(pred, kinematic_guess(pred)))
-        step = pred.study.solve(ground_start(pred, start.resampled_guess(pred.horizon_time)),
-                                keep_failed=out, warm_start=True)
+    step = pred.study.solve(ground_start(pred, kinematic_guess(pred)), keep_failed=out)
     step, cycle = postprocess(pred, step, out, t0)
     return Predicted(step, cycle=cycle)

@@ -1,0 +1,162 @@
+"""The walk probes of docs/walking.md: one-off changes of the model, not shipped, each a real
+prediction (or a figure of one), so that the docs' probe figures come from a command.
+
+    python scripts/walk_probes.py ankle-bound [--out DIR]      # sagittal, ankle bound +35 deg
+    python scripts/walk_probes.py hip-rotation [--out DIR]     # 55 DOF, clinical hip-rotation stops
+    python scripts/walk_probes.py spine-rotation-cost [--out DIR]  # 55 DOF, spine rotations free
+    python scripts/walk_probes.py free-moment DIR              # the feet's free moment of a walk
+
+- ``ankle-bound``: ``configs/walk_sagittal.yaml`` with the ankle's upper bound moved from +20
+  to +35 deg (its holdable range widened after it is computed), once with the shipped
+  measure and once without the passive-moment and acceleration costs: is the ankle held by
+  its bound?
+- ``hip-rotation``: ``configs/walk.yaml`` from the library with Anderson & Pandy's hip
+  rotation limit torque shifted so that it reaches 5 N m at the clinical end of range
+  (external 38.5 deg, internal 29.6 deg; Kouyoumdjian et al. 2012): thresholds -18.9 and
+  +10.0 deg.
+- ``spine-rotation-cost``: ``configs/walk.yaml`` from the library with the passive-moment
+  cost of the four spine rotations set to 0.
+- ``free-moment``: per foot, the vertical moment of its contact forces about its centre of
+  pressure (N m), from a walk's result folder.
+
+Each prints its figures and ends with one JSON line.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from predyn.config.loader import config_from_data, read_yaml
+from predyn.config.overrides import apply_overrides
+from predyn.skeleton import passive as passive_module
+from predyn.solution import Solution
+from predyn.task.measures import passive_moment_square
+from predyn.tasks.walk import run as walk
+
+ROOT = Path(__file__).resolve().parents[1]
+SPINE_ROTATIONS = tuple(f"{level}_rotation" for level in passive_module.SPINE_LEVELS)
+
+
+def predict(config: Path, out: Path, keys: dict[str, object]) -> dict[str, object]:
+    """``predyn predict`` of a config with dotted keys set, and the figures the probes use."""
+    from predyn.validation import compare_folder
+
+    cfg = config_from_data(apply_overrides(read_yaml(config), keys, str(config)), config)
+    step = walk.run(cfg, out, log=None)
+    features = {f["name"]: f["value"] for f in compare_folder(out, figure=False)["features"]
+                if f["available"]}
+    ranges = step.summary["joint_range_deg"]
+    return {"converged": step.converged, "iterations": step.iterations,
+            "objective": step.objective, "effort": step.summary.get("effort"),
+            "ankle_max_deg": max(r[1] for n, r in ranges.items() if n.endswith("ankle_flexion")),
+            "pelvic_rotation_range_deg": features.get("pelvic_rotation_range"),
+            "pelvic_tilt_range_deg": features.get("pelvic_tilt_range")}
+
+
+def ankle_bound(out: Path) -> dict[str, object]:
+    upper = np.radians(35.0)
+    holdable = passive_module.PassiveMomentModel.holdable_range
+
+    def widened(self, lower, upper_, limits, samples=2001):  # noqa: ANN001, ANN202
+        lo, hi = holdable(self, lower, upper_, limits, samples)
+        hi[[i for i, n in enumerate(self.dof_names) if n.endswith("ankle_flexion")]] = upper
+        return lo, hi
+
+    config = ROOT / "configs" / "walk_sagittal.yaml"
+    rows = {}
+    for label, keys in (("shipped", {}),
+                        ("without the two costs", {"measure.passive_weight": 0.0,
+                                                   "measure.acceleration_weight": 0.0})):
+        rows[f"{label}, bound +20"] = predict(config, out / f"{len(rows)}", keys)
+        passive_module.PassiveMomentModel.holdable_range = widened
+        try:
+            rows[f"{label}, bound +35"] = predict(config, out / f"{len(rows)}", keys)
+        finally:
+            passive_module.PassiveMomentModel.holdable_range = holdable
+    return rows
+
+
+def hip_rotation(out: Path) -> dict[str, object]:
+    shipped = passive_module._HIP_ROTATION
+    passive_module._HIP_ROTATION = passive_module.PassiveJoint(
+        "hip_rotation", shipped.k1, shipped.k2, shipped.k3, shipped.k4, np.radians(-18.9),
+        np.radians(10.0), damping=shipped.damping, source="probe: clinical range of motion")
+    try:
+        return {"hip rotation stops at the clinical range": predict(
+            ROOT / "configs" / "walk.yaml", out, {})}
+    finally:
+        passive_module._HIP_ROTATION = shipped
+
+
+def spine_rotation_cost(out: Path) -> dict[str, object]:
+    cls = passive_moment_square.PassiveMomentSquare
+    shipped = cls.__init__
+
+    def without_spine_rotations(self, model, limits):  # noqa: ANN001, ANN202
+        shipped(self, model, limits)
+        for i, name in enumerate(model.dof_names):
+            if name in SPINE_ROTATIONS:
+                self.weights[i] = 0.0
+
+    cls.__init__ = without_spine_rotations
+    try:
+        return {"spine rotations without passive-moment cost": predict(
+            ROOT / "configs" / "walk.yaml", out, {})}
+    finally:
+        cls.__init__ = shipped
+
+
+def free_moment(folder: Path) -> dict[str, object]:
+    """max |T_z| per foot (N m), T_z = sum_p ((x_p - cop) x f_p)_z over the loaded steps."""
+    from predyn.config import load_config
+
+    step = Solution.load(folder)
+    run = json.loads((folder / "summary.json").read_text()).get("run") or {}
+    if not run.get("config"):
+        raise SystemExit(f"{folder / 'summary.json'}: run.config: expected the config the "
+                         "walk was predicted from (a `predyn predict` folder)")
+    pred = walk.build(load_config(Path(run["config"])), None, log=None)
+    u = step.controls[pred.contact.name]
+    x, f = pred.contact.positions_at(step.q), pred.contact.world_forces(u)
+    wrench = pred.contact.group_wrench(step.q, u)
+    out = {}
+    for side, w in wrench.items():
+        loaded = ~np.isnan(w["cop"][0])
+        r = x[:, :, pred.contact.group_indices(side)] - np.nan_to_num(w["cop"])[:, :, None]
+        fs = f[:, :, pred.contact.group_indices(side)]
+        tz = (r[0] * fs[1] - r[1] * fs[0]).sum(axis=1)[loaded]
+        out[side] = {"max_abs_nm": float(np.abs(tz).max()) if tz.size else 0.0,
+                     "per_kg": float(np.abs(tz).max() / step.summary["subject"]["mass"])
+                     if tz.size else 0.0}
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("probe", choices=("ankle-bound", "hip-rotation", "spine-rotation-cost",
+                                      "free-moment"))
+    ap.add_argument("folder", nargs="?", type=Path, help="free-moment: a walk's result folder")
+    ap.add_argument("--out", type=Path, default=Path("out/walk_probes"))
+    args = ap.parse_args(argv)
+    if args.probe == "free-moment":
+        if args.folder is None:
+            ap.error("free-moment needs a walk's result folder")
+        result = free_moment(args.folder)
+    else:
+        run = {"ankle-bound": ankle_bound, "hip-rotation": hip_rotation,
+               "spine-rotation-cost": spine_rotation_cost}[args.probe]
+        result = run(args.out / args.probe)
+    for label, figures in result.items():
+        print(f"{label:45s} " + "  ".join(
+            f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}" for k, v in figures.items()))
+    print(json.dumps({"probe": args.probe, "result": result}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
