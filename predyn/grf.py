@@ -20,10 +20,38 @@ def force_peaks(y: np.ndarray, prominence: float) -> np.ndarray:
     """Indices of the local maxima of ``y`` with at least ``prominence`` (y's units).
 
     The curve is padded with a zero at both ends, so that a force that starts or ends high
-    (a stance cut by the window) still has its maximum there counted.
+    (a stance cut by the window) still has its maximum there counted. The maxima and their
+    prominences are those of ``scipy.signal.find_peaks`` (a flat top counts once, at its
+    middle; the prominence is the height above the higher of the two lowest points between
+    the peak and the nearest higher sample, or the end, on either side), computed here because
+    importing scipy.signal costs 0.8 s, a sixth of a sagittal walk's wall time.
     """
-    from scipy.signal import find_peaks
+    x = np.concatenate([[0.0], np.asarray(y, dtype=float).reshape(-1), [0.0]])
+    n = x.size
+    found = []
+    i = 1
+    while i < n - 1:
+        if x[i - 1] < x[i]:
+            ahead = i + 1
+            while ahead < n - 1 and x[ahead] == x[i]:
+                ahead += 1
+            if x[ahead] < x[i]:
+                peak = (i + ahead - 1) // 2
+                if _prominence(x, peak) >= prominence:
+                    found.append(peak)
+                i = ahead
+        i += 1
+    return np.asarray(found, dtype=int) - 1
 
-    idx, _ = find_peaks(np.concatenate([[0.0], np.asarray(y, dtype=float), [0.0]]),
-                        prominence=prominence)
-    return idx - 1
+
+def _prominence(x: np.ndarray, peak: int) -> float:
+    """How far ``x[peak]`` rises above the higher of its two bases (see :func:`force_peaks`)."""
+    top = x[peak]
+    bases = []
+    for step in (-1, 1):
+        i, low = peak, top
+        while 0 <= i < x.size and x[i] <= top:
+            low = min(low, x[i])
+            i += step
+        bases.append(low)
+    return float(top - max(bases))

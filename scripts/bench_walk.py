@@ -8,10 +8,11 @@ Usage::
 
 Each run is a fresh process (``--child``), one at a time. Per config, mesh and start:
 
-* ``cold``: as ``predyn predict CONFIG --cold`` (``predyn.tasks.walk.run.run``, without writing
-  the output folder): a 55-DOF config first solves the sagittal stage and starts from its
-  motion (the stage's iterations are reported apart), a config without a library start (the
-  sagittal one) starts from the kinematic pattern;
+* ``cold``: ``predyn predict CONFIG --cold`` (``predyn.tasks.walk.run.run``, the output
+  folder written without its figures): a 55-DOF config first solves the sagittal stage and
+  starts from its motion (the stage's iterations are reported apart), a config without a
+  library start (the sagittal one) starts from the kinematic pattern, and a config with
+  ``transcription.first_nodes`` solves that coarser mesh first (reported apart too);
 * ``library``: as ``predyn predict CONFIG``: the nearest shipped library gait, its
   multipliers (ignored by an NLP of another shape, e.g. another mesh) and its NLP's scales
   (the library branch of ``predyn.tasks.walk.run.run``, without writing the output folder);
@@ -127,32 +128,17 @@ def child(spec: dict) -> dict:
     out = Path(spec["out"])
     start = spec["start"]
     result: dict[str, object] = {}
-    pred = walk.build(cfg, out, log=None)
-    if start == "cold":  # walk.run(cold=True) without writing the output folder
-        guess, staged = walk.kinematic_guess(pred), False
-        if cfg.solver.initial_guess in ("sagittal", "library"):
-            stage = walk.build(walk.sagittal_stage_config(cfg, pred), out / "stage", log=None)
-            first = stage.study.solve(walk.kinematic_guess(stage))
-            if first.converged:
-                first.summary["contact_frames"] = [p.frame for p in stage.contact.points]
-                guess, staged = walk.guess_from(pred, first), True
-        sol = pred.study.solve(guess)
-        sol.summary["start"] = "sagittal stage" if staged else "pattern"
-        sol, _ = walk.postprocess(pred, sol, None, t0)
+    if start == "cold":  # walk.run(cold=True), as predyn predict --cold, without figures
+        sol = walk.run(cfg, out, log=None, cold=True, plots=False)
     else:
+        pred = walk.build(cfg, out, log=None)
         gait = gait_library.nearest(pred)
         if gait is None:
             return {"not_run": "no library entry matches the task"}
         result["library_entry"] = gait.folder.name
         # the library branch of walk.run (the output folder is not written), with or
         # without the entry's multipliers
-        multipliers = gait_library.library_multipliers(gait) if start != "-mult" else None
-        scales = gait_library.library_scale_guess(pred, gait)
-        if scales is not None:
-            pred.study.transcription.scale_guess = scales
-        sol = pred.study.solve(gait_library.library_guess(pred, gait), warm_start=True,
-                               multipliers=multipliers)
-        sol.summary["start"] = f"library:{gait.folder.name}"
+        sol = walk.solve_from_library(pred, gait, None, multipliers=start != "-mult")
         sol, _ = walk.postprocess(pred, sol, None, t0)
     sol.save(out / "step")  # the step's solution, to compare the gaits of two runs
     main = records[-1] if records else {}
@@ -164,8 +150,9 @@ def child(spec: dict) -> dict:
                   in_process_wall_s=time.perf_counter() - t0, solves=len(records),
                   peak_rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)
     if len(records) > 1:  # the sagittal stage (and restarts) before the last solve
-        result["earlier_solves"] = [{k: r[k] for k in ("iterations", "n_variables", "solve_s",
-                                                        "numeric_factorizations")}
+        # (no factorization count under --no-log)
+        result["earlier_solves"] = [{k: r.get(k) for k in ("iterations", "n_variables",
+                                                            "solve_s", "numeric_factorizations")}
                                     for r in records[:-1]]
     return result
 

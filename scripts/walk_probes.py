@@ -5,6 +5,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
     python scripts/walk_probes.py hip-rotation [--out DIR]     # 55 DOF, clinical hip-rotation stops
     python scripts/walk_probes.py spine-rotation-cost [--out DIR]  # 55 DOF, spine rotations free
     python scripts/walk_probes.py free-moment DIR              # the feet's free moment of a walk
+    python scripts/walk_probes.py soft-leg-stops [--out DIR]   # 55 DOF, leg ranges ended by
+                                                               # the passive moments only
 
 - ``ankle-bound``: ``configs/walk_sagittal.yaml`` with the ankle's upper bound moved from +20
   to +35 deg (its holdable range widened after it is computed), once with the shipped
@@ -18,6 +20,11 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
   cost of the four spine rotations set to 0.
 - ``free-moment``: per foot, the vertical moment of its contact forces about its centre of
   pressure (N m), from a walk's result folder.
+- ``soft-leg-stops``: ``configs/walk.yaml`` from the library with the hard bounds of the
+  leg DOF that have a passive element (hip, knee, ankle, subtalar) moved out by
+  ``SOFT_STOP_MARGIN_DEG`` before the holdable range is computed, so that the passive limit
+  moments (whose squares the measure costs) end those ranges instead of a bound, whose
+  reaction torque costs nothing.
 
 Each prints its figures and ends with one JSON line.
 """
@@ -111,6 +118,32 @@ def spine_rotation_cost(out: Path) -> dict[str, object]:
         cls.__init__ = shipped
 
 
+#: how far (deg) soft-leg-stops moves the leg DOF's hard bounds out (then clipped to where the
+#: passive moment reaches the actuator's limit)
+SOFT_STOP_MARGIN_DEG = 30.0
+SOFT_STOP_DOFS = ("hip_flexion", "hip_adduction", "hip_rotation", "knee_flexion",
+                  "ankle_flexion", "subtalar")
+
+
+def soft_leg_stops(out: Path) -> dict[str, object]:
+    holdable = passive_module.PassiveMomentModel.holdable_range
+    margin = np.radians(SOFT_STOP_MARGIN_DEG)
+
+    def soft(self, lower, upper, limits, samples=2001):  # noqa: ANN001, ANN202
+        lo, hi = np.array(lower, float), np.array(upper, float)
+        for i, name in enumerate(self.dof_names):
+            if name.endswith(SOFT_STOP_DOFS):
+                lo[i], hi[i] = lo[i] - margin, hi[i] + margin
+        return holdable(self, lo, hi, limits, samples)
+
+    passive_module.PassiveMomentModel.holdable_range = soft
+    try:
+        return {"leg ranges ended by the passive moments": predict(
+            ROOT / "configs" / "walk.yaml", out, {})}
+    finally:
+        passive_module.PassiveMomentModel.holdable_range = holdable
+
+
 def free_moment(folder: Path) -> dict[str, object]:
     """max |T_z| per foot (N m), T_z = sum_p ((x_p - cop) x f_p)_z over the loaded steps."""
     from predyn.config import load_config
@@ -139,7 +172,7 @@ def free_moment(folder: Path) -> dict[str, object]:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("probe", choices=("ankle-bound", "hip-rotation", "spine-rotation-cost",
-                                      "free-moment"))
+                                      "soft-leg-stops", "free-moment"))
     ap.add_argument("folder", nargs="?", type=Path, help="free-moment: a walk's result folder")
     ap.add_argument("--out", type=Path, default=Path("out/walk_probes"))
     args = ap.parse_args(argv)
@@ -149,7 +182,8 @@ def main(argv: list[str] | None = None) -> int:
         result = free_moment(args.folder)
     else:
         run = {"ankle-bound": ankle_bound, "hip-rotation": hip_rotation,
-               "spine-rotation-cost": spine_rotation_cost}[args.probe]
+               "spine-rotation-cost": spine_rotation_cost,
+               "soft-leg-stops": soft_leg_stops}[args.probe]
         result = run(args.out / args.probe)
     for label, figures in result.items():
         print(f"{label:45s} " + "  ".join(

@@ -291,7 +291,8 @@ def test_compare_on_the_walk(result, capsys) -> None:
 def test_mesh_refinement_solves_the_fine_mesh_s_own_nlp(tmp_path: Path) -> None:
     """``first_nodes``: the coarse mesh first, then the config's mesh warm from it; the same
     optimum as the fine mesh solved directly (both scaled from the pattern), in fewer
-    iterations on the fine mesh, and the coarse solution kept beside the result."""
+    iterations on the fine mesh, and the coarse solution kept beside the result (without
+    figures)."""
     def cfg(name: str, **transcription: object):
         data = sagittal_walk_data(16, solver=SMALL_WALK_SOLVER)
         data["transcription"] = {"nodes": 16, **transcription}
@@ -306,5 +307,8 @@ def test_mesh_refinement_solves_the_fine_mesh_s_own_nlp(tmp_path: Path) -> None:
     assert refined.summary["nodes"] == 16
     coarse = Solution.load(tmp_path / "refined" / walk.COARSE_DIR)
     assert coarse.summary["nodes"] == 8 and coarse.converged
+    # the figures are the fine mesh's only (drawing the coarse ones cost 2 s of 5)
+    assert list((tmp_path / "refined").glob("gait_*.png"))
+    assert not list((tmp_path / "refined" / walk.COARSE_DIR).glob("*.png"))
     assert refined.objective == pytest.approx(direct.objective, rel=1e-3)
     assert refined.iterations < direct.iterations

@@ -510,8 +510,9 @@ def add_foot_extras(pred: WalkPrediction, sol: Solution) -> dict[str, dict[str, 
 
 
 def postprocess(pred: WalkPrediction, step: Solution, out: Path | None,
-                wall_start: float) -> tuple[Solution, Solution]:
-    """Extras, the cycle and the summary; write everything into ``out`` when given."""
+                wall_start: float, plots: bool = True) -> tuple[Solution, Solution]:
+    """Extras, the cycle and the summary; write everything into ``out`` when given (the
+    figures only with ``plots``)."""
     wrench = add_foot_extras(pred, step)
     if pred.is_stride:  # the stride is the cycle, its extras included
         cycle = copy.deepcopy(step)
@@ -535,6 +536,8 @@ def postprocess(pred: WalkPrediction, step: Solution, out: Path | None,
         cycle.save(out / CYCLE_DIR)
         atomic_write_text(out / "cycle.csv", cycle.trajectory_csv())
         atomic_write_text(out / "grf.csv", grf_csv(cycle, pred.body_weight))
+        if not plots:
+            return step, cycle
         from predyn.viz.gait_plots import plot_gait
 
         plot_gait(cycle, out, pred.body_weight, pred.config.leading,
@@ -549,16 +552,18 @@ def foot_outlines(pred: WalkPrediction) -> dict[str, np.ndarray]:
 
 
 def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
-        cold: bool = False) -> Solution:
+        cold: bool = False, plots: bool = True) -> Solution:
     """Build, solve, post-process and write ``out``; return the step's solution.
 
     ``cold``: ignore the gait library (``initial_guess: library`` starts as ``sagittal``).
+    ``plots``: draw the gait figures into ``out`` (not for the coarse mesh of a refinement,
+    whose figures nobody asked for: 2 s of the sagittal walk's 5).
     """
     t0 = time.perf_counter()
     first_nodes = cfg.transcription.first_nodes
     if first_nodes is not None and first_nodes < cfg.transcription.nodes:
         return refine(cfg, run(on_mesh(cfg, first_nodes), Path(out) / COARSE_DIR,
-                               log=log, cold=cold), out, log, t0, cold)
+                               log=log, cold=cold, plots=False), out, log, t0, cold, plots)
     pred = build(cfg, out, log=log)
     pred.study.name = f"{pred.skeleton.nv}-DOF model"  # names the stage in the progress
     guess = kinematic_guess(pred)
@@ -568,28 +573,8 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
         gait = None if cold or (pred.is_stride and pred.mirror is None) else (
             gait_library.nearest(pred))
         if gait is not None:
-            if log is not None:
-                print(f"[start] from the library gait {gait.folder.name} ({gait.speed:.2f} m/s, "
-                      f"step {gait.step_length:.2f} m); --cold to start without it", file=log)
-            # on another ground the entry's motion is a start, but its multipliers and
-            # scales belong to another NLP (and a stride's NLP is not a step's)
-            same_nlp = gait.same_nlp(pred)
-            # the entry's multipliers for a task of its NLP and measure, nearby ones too: 1.4
-            # m/s with them 24 iterations, 24 s; without, IPOPT stalled at the optimum and
-            # restarted (60 iterations, 109 s; docs/walking.md, Speed)
-            multipliers = (gait_library.library_multipliers(gait)
-                           if gait.multipliers_apply(pred) else None)
-            scales = gait_library.library_scale_guess(pred, gait) if same_nlp else None
-            if scales is not None:
-                # the NLP of the entry (and its multipliers): scaled from the same guess
-                pred.study.transcription.scale_guess = scales
-            start_guess = (stride_guess(pred, gait.solution, gait.step_length) if pred.is_stride
-                           else gait_library.library_guess(pred, gait))
-            kept = own_ground(pred, gait.ground) if same_nlp else None
-            step = pred.study.solve(ground_start(pred, start_guess, kept), warm_start=True,
-                                    keep_failed=out, multipliers=multipliers)
-            step.summary["start"] = f"library:{gait.folder.name}"
-            step, _ = postprocess(pred, step, out, t0)
+            step = solve_from_library(pred, gait, out, log)
+            step, _ = postprocess(pred, step, out, t0, plots)
             return step
         start = "sagittal"
     if start == "sagittal":
@@ -610,7 +595,39 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
             print("[stage] sagittal stage did not converge; starting from the pattern",
                   file=log)
     step = solve_from(pred, guess, out, log)
-    step, _ = postprocess(pred, step, out, t0)
+    step, _ = postprocess(pred, step, out, t0, plots)
+    return step
+
+
+def solve_from_library(pred: WalkPrediction, gait: gait_library.LibraryGait,
+                       out: Path | None, log: TextIO | None = None,
+                       multipliers: bool = True) -> Solution:
+    """The walk solved warm from the library entry ``gait`` (the nearest to its task).
+
+    A task of the entry's NLP and measure takes the entry's multipliers (unless
+    ``multipliers`` is False), its scales and its ground. On another ground the entry's
+    motion is a start, but its multipliers and scales belong to another NLP (and a stride's
+    NLP is not a step's).
+    """
+    if log is not None:
+        print(f"[start] from the library gait {gait.folder.name} ({gait.speed:.2f} m/s, "
+              f"step {gait.step_length:.2f} m); --cold to start without it", file=log)
+    same_nlp = gait.same_nlp(pred)
+    # the entry's multipliers for a task of its NLP and measure, nearby ones too: 1.4 m/s
+    # with them 24 iterations, 24 s; without, IPOPT stalled at the optimum and restarted (60
+    # iterations, 109 s; docs/walking.md, Speed)
+    lam = (gait_library.library_multipliers(gait)
+           if multipliers and gait.multipliers_apply(pred) else None)
+    scales = gait_library.library_scale_guess(pred, gait) if same_nlp else None
+    if scales is not None:
+        # the NLP of the entry (and its multipliers): scaled from the same guess
+        pred.study.transcription.scale_guess = scales
+    start_guess = (stride_guess(pred, gait.solution, gait.step_length) if pred.is_stride
+                   else gait_library.library_guess(pred, gait))
+    kept = own_ground(pred, gait.ground) if same_nlp else None
+    step = pred.study.solve(ground_start(pred, start_guess, kept), warm_start=True,
+                            keep_failed=out, multipliers=lam)
+    step.summary["start"] = f"library:{gait.folder.name}"
     return step
 
 
@@ -627,7 +644,7 @@ def on_mesh(cfg: WalkConfig, nodes: int) -> WalkConfig:
 
 
 def refine(cfg: WalkConfig, coarse: Solution, out: Path, log: TextIO | None,
-           t0: float, cold: bool = False) -> Solution:
+           t0: float, cold: bool = False, plots: bool = True) -> Solution:
     """The config's mesh solved warm from the solution on a coarser one (mesh refinement).
 
     The fine NLP takes its scales from the kinematic pattern, as a cold solve of a config
@@ -643,20 +660,22 @@ def refine(cfg: WalkConfig, coarse: Solution, out: Path, log: TextIO | None,
         if log is not None:
             print("[refine] the coarse mesh did not converge; solving the mesh directly",
                   file=log)
-        return run(on_mesh(cfg, cfg.transcription.nodes), out, log=log, cold=cold)
+        return run(on_mesh(cfg, cfg.transcription.nodes), out, log=log, cold=cold, plots=plots)
     if log is not None:
         print(f"[refine] {coarse.summary.get('nodes')} intervals solved; now "
               f"{cfg.transcription.nodes}, warm from that solution", file=log)
     step, _ = solve_warm_from(cfg, coarse, out, log, t0,
-                              label=f"refined from {coarse.summary.get('nodes')} intervals")
+                              label=f"refined from {coarse.summary.get('nodes')} intervals",
+                              plots=plots)
     return step
 
 
 def solve_warm_from(cfg: WalkConfig, start: Solution, out: Path | None, log: TextIO | None,
-                    t0: float, label: str | None = None) -> tuple[Solution, Solution]:
+                    t0: float, label: str | None = None,
+                    plots: bool = True) -> tuple[Solution, Solution]:
     """The config solved warm from ``start`` (stretched to the step time), its NLP scaled
     from the kinematic pattern as a cold solve from the pattern is; (step, cycle).
-    ``label``: the summary's ``start``."""
+    ``label``: the summary's ``start``; ``plots``: as :func:`postprocess`'s."""
     pred = build(cfg, out, log=log)
     pred.study.name = f"{pred.skeleton.nv}-DOF model, {cfg.transcription.nodes} intervals"
     pred.study = with_scales_of(pred.study, ground_start(pred, kinematic_guess(pred)))
@@ -664,7 +683,7 @@ def solve_warm_from(cfg: WalkConfig, start: Solution, out: Path | None, log: Tex
                             warm_start=True, keep_failed=out)
     if label is not None:
         step.summary["start"] = label
-    return postprocess(pred, step, out, t0)
+    return postprocess(pred, step, out, t0, plots)
 
 
 #: Rise (m) of the first stair of the continuation in :func:`solve_from`.
