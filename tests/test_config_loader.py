@@ -173,6 +173,11 @@ def test_values_the_schema_refuses(tmp_path, old, new, key, expected):
      "transcription: {nodes: 20}\nloads: [{segment: torso, mass: .nan}]", "loads.0.mass", "finite"),
     ("model: ../models/sagittal.urdf", "model: 5", "model", "string"),
     ("model: ../models/sagittal.urdf", "model: {kind: human}", "model.kind", "'human55'"),
+    # keys a walk would otherwise ignore without a word
+    ("passive_moments: {scale: 1.0,", "passive_moments: {scale: 0.0,",
+     "measure.passive_weight", "passive_moments.scale > 0"),
+    ("transcription: {nodes: 20}", "transcription: {nodes: 20, first_nodes: 20}",
+     "transcription.first_nodes", "fewer intervals than nodes (20)"),
 ])
 def test_walk_values_the_schema_refuses(tmp_path, old, new, key, expected):
     text = (CONFIGS / "walk_sagittal.yaml").read_text()

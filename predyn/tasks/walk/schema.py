@@ -220,6 +220,18 @@ class WalkConfig(Strict):
 
     def semantic_errors(self) -> list[tuple[str, str]]:
         errors = []
+        # keys that would otherwise be ignored without a word
+        passive_weight = self.measure_config().passive_weight
+        if passive_weight > 0 and self.passive_moments.scale == 0:
+            errors.append(("measure.passive_weight", f"a cost of the passive moments needs "
+                                                     f"them in the model (passive_moments."
+                                                     f"scale > 0); got passive_weight "
+                                                     f"{passive_weight:g} with scale 0"))
+        first, nodes = self.transcription.first_nodes, self.transcription.nodes
+        if first is not None and first >= nodes:
+            errors.append(("transcription.first_nodes", f"expected fewer intervals than "
+                                                        f"nodes ({nodes}) for the coarse mesh "
+                                                        f"solved first, got {first}"))
         if None not in (self.speed, self.step_length, self.step_time):
             errors.append(("step_time", "give two of speed, step_length, step_time, not all "
                                         "three"))
