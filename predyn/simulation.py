@@ -11,7 +11,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
-from scipy.integrate import solve_ivp
 
 from predyn.skeleton import Skeleton
 
@@ -46,6 +45,9 @@ class ReferenceMotion:
 def simulate(skeleton: Skeleton, torque: TorqueLaw, q0: np.ndarray, v0: np.ndarray,
              final_time: float, rtol: float = 1e-12, atol: float = 1e-12) -> ReferenceMotion:
     """Integrate the forward dynamics from (q0, v0) over [0, final_time] (s)."""
+    # imported here: scipy.integrate costs 0.3 s, and every walk imports this module
+    from scipy.integrate import solve_ivp
+
     if not skeleton.is_euclidean:
         raise ValueError("forward simulation supports models with nq == nv only")
     model = skeleton.model

@@ -562,7 +562,8 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
     t0 = time.perf_counter()
     first_nodes = cfg.transcription.first_nodes
     if first_nodes is not None and first_nodes < cfg.transcription.nodes:
-        return refine(cfg, run(on_mesh(cfg, first_nodes), Path(out) / COARSE_DIR,
+        coarse = on_mesh(cfg, first_nodes, max(cfg.solver.tolerance, COARSE_TOLERANCE))
+        return refine(cfg, run(coarse, Path(out) / COARSE_DIR,
                                log=log, cold=cold, plots=False), out, log, t0, cold, plots)
     pred = build(cfg, out, log=log)
     pred.study.name = f"{pred.skeleton.nv}-DOF model"  # names the stage in the progress
@@ -635,10 +636,22 @@ def solve_from_library(pred: WalkPrediction, gait: gait_library.LibraryGait,
 COARSE_DIR = "coarse"
 
 
-def on_mesh(cfg: WalkConfig, nodes: int) -> WalkConfig:
-    """The config on ``nodes`` intervals, without mesh refinement."""
-    coarse = cfg.model_copy(update={"transcription": cfg.transcription.model_copy(
-        update={"nodes": nodes, "first_nodes": None})})
+#: IPOPT tolerance of the coarse mesh of a refinement (at most the config's): the fine mesh
+#: polishes it. Sagittal walk, 20 -> 50 intervals: at 1e-4 (IPOPT's own constraint
+#: tolerance) 40 + 18 iterations against 49 + 20 at the config's 1e-6, the same optimum;
+#: looser (1e-3, 1e-2, with the constraint and complementarity tolerances) costs the fine
+#: mesh more than it saves (docs/walking.md, Speed).
+COARSE_TOLERANCE = 1e-4
+
+
+def on_mesh(cfg: WalkConfig, nodes: int, tolerance: float | None = None) -> WalkConfig:
+    """The config on ``nodes`` intervals, without mesh refinement (``tolerance``: IPOPT's,
+    instead of the config's)."""
+    update: dict[str, object] = {"transcription": cfg.transcription.model_copy(
+        update={"nodes": nodes, "first_nodes": None})}
+    if tolerance is not None:
+        update["solver"] = cfg.solver.model_copy(update={"tolerance": tolerance})
+    coarse = cfg.model_copy(update=update)
     coarse._source = config_path(cfg)
     return coarse
 
@@ -651,8 +664,9 @@ def refine(cfg: WalkConfig, coarse: Solution, out: Path, log: TextIO | None,
     that starts from the pattern does (the sagittal walk), so both solve the same NLP; a
     config with another start (a sagittal stage, the library) scales its direct solve from
     that start instead, and the two NLPs differ in their scaling. Measured on the sagittal
-    walk at 50 intervals (docs/walking.md, Speed): from 20 intervals 49 + 20 iterations,
-    5.3 s, the same optimum as the direct solve (261 iterations, 22-28 s). A coarse solve
+    walk at 50 intervals (docs/walking.md, Speed): from 20 intervals (solved to
+    :data:`COARSE_TOLERANCE`) 40 + 18 iterations, 4.3 s, the same optimum as the direct
+    solve (261 iterations, 23 s). A coarse solve
     that did not converge is not a start: the config's mesh is then solved from the config's
     own start.
     """
