@@ -124,18 +124,33 @@ def via_stride(config: Path, start: Solution, out: Path):
     return warm(config, stride, out, first_step=True) if stride.converged else stride
 
 
+#: how much (relative) a polish may raise the entry's objective and still replace it
+POLISH_RISE = 1e-4
+
+
 def polish(name: str, config: Path, dest: Path) -> dict[str, object]:
-    """Re-solve the entry warm from itself and store that solve and its multipliers."""
+    """Re-solve the entry warm from itself and store that solve and its multipliers.
+
+    A polish that ends at a higher optimum (a warm start without multipliers can drift: a
+    1.1 m/s entry climbed from 0.14254 to 0.14319 s in 71 iterations) is reported and not
+    kept: the entry stays as it was.
+    """
     t0 = time.perf_counter()
+    entry = Solution.load(dest)
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "polish"
-        step = warm(config, Solution.load(dest), out)
+        step = warm(config, entry, out)
         row = {"name": name, "start": "polish", "converged": step.converged,
                "status": step.status, "iterations": step.iterations,
                "wall_s": round(time.perf_counter() - t0, 1), "objective": step.objective}
         print(f"{name:20s} polish     {step.status:28s} {step.iterations:4d} it "
               f"{row['wall_s']:7.1f} s objective {step.objective:.4f}", flush=True)
-        if step.converged and step.multipliers is not None:
+        rose = step.objective > entry.objective * (1 + POLISH_RISE)
+        if rose:
+            row["kept"] = False
+            print(f"{name}: the polish rose from {entry.objective:.5f} to "
+                  f"{step.objective:.5f}; the entry is left as it was", flush=True)
+        if step.converged and step.multipliers is not None and not rose:
             # the polish's start gave its NLP's scales: kept beside, so that a walk started
             # from the entry builds the very NLP the multipliers belong to
             scales = Path(tmp) / SCALES
