@@ -7,6 +7,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
     python scripts/walk_probes.py free-moment DIR              # the feet's free moment of a walk
     python scripts/walk_probes.py soft-leg-stops [--out DIR]   # 55 DOF, leg ranges ended by
                                                                # the passive moments only
+    python scripts/walk_probes.py turn-cost [--out DIR]        # 55 DOF, what the pelvis turn
+                                                               # saves, by joint group
 
 - ``ankle-bound``: ``configs/walk_sagittal.yaml`` with the ankle's upper bound moved from +20
   to +35 deg (its holdable range widened after it is computed), once with the shipped
@@ -20,6 +22,11 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
   cost of the four spine rotations set to 0.
 - ``free-moment``: per foot, the vertical moment of its contact forces about its centre of
   pressure (N m), from a walk's result folder.
+- ``turn-cost``: ``configs/walk.yaml`` from the library as shipped and with the pelvis
+  rotation held to -10..10 deg (a declared range, the build script's ``pelvis-held``);
+  per joint group of human55 the effort term of each, sum over its DOF of
+  integral (tau_i / tau_max_i)^2 dt (s; the torques, not the actuators' excitations): where
+  the turn saves effort and where it costs.
 - ``soft-leg-stops``: ``configs/walk.yaml`` from the library with the hard bounds of the
   leg DOF that have a passive element (hip, knee, ankle, subtalar) moved out by
   ``SOFT_STOP_MARGIN_DEG`` before the holdable range is computed, so that the passive limit
@@ -144,6 +151,34 @@ def soft_leg_stops(out: Path) -> dict[str, object]:
         passive_module.PassiveMomentModel.holdable_range = holdable
 
 
+def turn_cost(out: Path) -> dict[str, object]:
+    from predyn.skeleton.human55 import HUMAN55_DOF_GROUPS
+
+    config = ROOT / "configs" / "walk.yaml"
+    rows: dict[str, dict[str, object]] = {}
+    efforts = {}
+    for label, keys in (("shipped", {}),
+                        ("pelvis rotation held to +-10 deg",
+                         {"joint_ranges": {"pelvis_rotation": [-10.0, 10.0]}})):
+        folder = out / f"{len(rows)}"
+        rows[label] = predict(config, folder, keys)
+        step = Solution.load(folder)
+        cfg = config_from_data(apply_overrides(read_yaml(config), keys, str(config)), config)
+        pred = walk.build(cfg, None, log=None)
+        limits = np.asarray(pred.skeleton.effort_limits)[
+            [pred.skeleton.dof_names.index(n) for n in step.tau_names]]
+        per_dof = np.trapezoid((step.tau / limits[:, None]) ** 2, step.t, axis=1)
+        efforts[label] = {group: float(sum(per_dof[step.tau_names.index(d)] for d in dofs
+                                           if d in step.tau_names))
+                          for group, dofs in HUMAN55_DOF_GROUPS.items()}
+    shipped, held = efforts.values()
+    for group in sorted(shipped, key=lambda g: held[g] - shipped[g]):
+        if shipped[group] or held[group]:
+            rows[f"effort of {group}"] = {"turning": shipped[group], "held": held[group],
+                                          "held - turning": held[group] - shipped[group]}
+    return rows
+
+
 def free_moment(folder: Path) -> dict[str, object]:
     """max |T_z| per foot (N m), T_z = sum_p ((x_p - cop) x f_p)_z over the loaded steps."""
     from predyn.config import load_config
@@ -172,7 +207,7 @@ def free_moment(folder: Path) -> dict[str, object]:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("probe", choices=("ankle-bound", "hip-rotation", "spine-rotation-cost",
-                                      "soft-leg-stops", "free-moment"))
+                                      "soft-leg-stops", "turn-cost", "free-moment"))
     ap.add_argument("folder", nargs="?", type=Path, help="free-moment: a walk's result folder")
     ap.add_argument("--out", type=Path, default=Path("out/walk_probes"))
     args = ap.parse_args(argv)
@@ -183,7 +218,7 @@ def main(argv: list[str] | None = None) -> int:
     else:
         run = {"ankle-bound": ankle_bound, "hip-rotation": hip_rotation,
                "spine-rotation-cost": spine_rotation_cost,
-               "soft-leg-stops": soft_leg_stops}[args.probe]
+               "soft-leg-stops": soft_leg_stops, "turn-cost": turn_cost}[args.probe]
         result = run(args.out / args.probe)
     for label, figures in result.items():
         print(f"{label:45s} " + "  ".join(
