@@ -4,7 +4,8 @@ Usage::
 
     OMP_NUM_THREADS=1 python scripts/bench_walk.py [--configs configs/walk.yaml ...]
         [--meshes default,2x,50] [--starts cold,library,multipliers] [--nearby-speed 1.4]
-        [--max-iter N] [--timeout S] [--ipopt NAME=VALUE ...] [--keep DIR] [--no-log]
+        [--max-iter N] [--timeout S] [--ipopt NAME=VALUE ...] [--probe NAME[=VALUE]]
+        [--keep DIR] [--no-log]
 
 Each run is a fresh process (``--child``), one at a time. Per config, mesh and start:
 
@@ -39,7 +40,12 @@ imports, model, transcription, solve, post-processing) and its peak resident set
 (``ru_maxrss`` of the child itself). ``--keep DIR`` keeps each run's folder: its config,
 IPOPT logs and the step's solution (``out/step``).
 
-``--ipopt NAME=VALUE`` adds an IPOPT option to every run (``solver.ipopt``).
+``--ipopt NAME=VALUE`` adds an IPOPT option to every run (``solver.ipopt``). ``--probe``
+changes every run's solves the way a probe of docs/walking.md (Speed, tried and not kept)
+did: ``degenerate-hessian`` adds one free variable that enters nothing, so that the KKT
+matrix is singular at δ_w = 0 and IPOPT's degeneracy test keeps the Hessian perturbed from
+iteration to iteration ("Dh"); ``stretched-multipliers=P`` multiplies the library entry's
+multipliers by (T_task / T_entry)^P.
 
 Ratios against a reference of the same run: ``library`` / ``cold`` and ``+mult`` / ``-mult``
 (iterations and wall). Prints a table and, last, one JSON line with every figure.
@@ -108,6 +114,8 @@ def child(spec: dict) -> dict:
     t0 = time.perf_counter()
     logdir = Path(spec["logdir"])
     records: list[dict] = []
+    cfg = load_config(Path(spec["config"]))
+    apply_probe(spec.get("probe"), IpoptSolver, gait_library, step_time=cfg.gait()[2])
     plain_solve = IpoptSolver.solve
 
     def solve(self, nlp, lam_x0=None, lam_g0=None):  # noqa: ANN001, ANN202
@@ -124,7 +132,6 @@ def child(spec: dict) -> dict:
         return res
 
     IpoptSolver.solve = solve
-    cfg = load_config(Path(spec["config"]))
     out = Path(spec["out"])
     start = spec["start"]
     result: dict[str, object] = {}
@@ -155,6 +162,57 @@ def child(spec: dict) -> dict:
                                                             "solve_s", "numeric_factorizations")}
                                     for r in records[:-1]]
     return result
+
+
+#: ``--probe`` names (docs/walking.md, Speed: tried and not kept)
+PROBES = ("degenerate-hessian", "stretched-multipliers")
+
+
+def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
+                step_time: float) -> None:
+    """Change this process's solves for a ``--probe`` (see the module docstring); the task's
+    step time (s) stretches the multipliers."""
+    if probe is None:
+        return
+    name, _, value = probe.partition("=")
+    if name == "degenerate-hessian":
+        import casadi as ca
+        import numpy as np
+
+        plain = solver_cls.solve
+
+        def solve(self, nlp, lam_x0=None, lam_g0=None):  # noqa: ANN001, ANN202
+            free = ca.MX.sym("free", 1)  # enters nothing: the KKT matrix is singular at dw = 0
+            info = dict(nlp.info)
+            hess = info.get("hess_lag")
+            if hess is not None:
+                x = ca.MX.sym("x", nlp.x.shape[0] + 1)
+                lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", nlp.g.shape[0])
+                h = ca.diagcat(hess(x[:-1], ca.MX.sym("p", 0), lam_f, lam_g), ca.MX(1, 1))
+                info["hess_lag"] = ca.Function("hess_lag", [x, ca.MX.sym("p", 0), lam_f, lam_g],
+                                               [ca.triu(h)], ["x", "p", "lam_f", "lam_g"],
+                                               ["hess_gamma_x_x"])
+            wider = dataclasses.replace(nlp, x=ca.vertcat(nlp.x, free), info=info,
+                                        lbx=np.r_[nlp.lbx, -np.inf], ubx=np.r_[nlp.ubx, np.inf],
+                                        x0=np.r_[nlp.x0, 0.0])
+            res = plain(self, wider, None if lam_x0 is None else np.r_[lam_x0, 0.0], lam_g0)
+            return dataclasses.replace(res, x=res.x[:-1], lam_x=res.lam_x[:-1])
+
+        solver_cls.solve = solve
+    elif name == "stretched-multipliers":
+        power = float(value or 1.0)
+        plain_multipliers = gait_library.library_multipliers
+
+        def stretched(gait):  # noqa: ANN001, ANN202
+            lam = plain_multipliers(gait)
+            if lam is None:
+                return None
+            r = (step_time / gait.solution.final_time) ** power
+            return {k: v * r for k, v in lam.items()}
+
+        gait_library.library_multipliers = stretched
+    else:
+        raise ValueError(f"--probe: expected one of {PROBES}, got {probe!r}")
 
 
 def run_child(spec: dict, timeout: float) -> dict:
@@ -238,6 +296,8 @@ def main(argv: list[str] | None = None) -> int:
                     "solution in <run>/out/step) here")
     ap.add_argument("--ipopt", action="append", default=[], metavar="NAME=VALUE",
                     help="a further IPOPT option for every run (solver.ipopt)")
+    ap.add_argument("--probe", help="a change that was tried and not kept, for every run: "
+                    "degenerate-hessian, stretched-multipliers=POWER (module docstring)")
     ap.add_argument("--no-log", action="store_true",
                     help="no IPOPT log (no factorization counts), to see what it costs")
     ap.add_argument("--child", help=argparse.SUPPRESS)
@@ -250,6 +310,8 @@ def main(argv: list[str] | None = None) -> int:
     for item in args.ipopt:
         name, _, value = item.partition("=")
         ipopt[name] = yaml.safe_load(value)
+    if args.probe is not None and args.probe.partition("=")[0] not in PROBES:
+        ap.error(f"--probe: expected one of {PROBES}, got {args.probe!r}")
     bad = [s for s in starts if s not in STARTS]
     if bad:
         ap.error(f"--starts: unknown {bad}; expected some of {STARTS}")
@@ -282,10 +344,11 @@ def main(argv: list[str] | None = None) -> int:
                             "ipopt", {}), **ipopt}
                     path = write_config(base, folder / "config.yaml", **changes)
                     spec = {"config": str(path), "start": name, "out": str(folder / "out"),
-                            "logdir": str(folder), "log": not args.no_log}
+                            "logdir": str(folder), "log": not args.no_log,
+                            "probe": args.probe}
                     r = run_child(spec, args.timeout)
                     r.update(config=base.name, nodes=n, start=name,
-                             ipopt=ipopt or None,
+                             ipopt=ipopt or None, probe=args.probe,
                              speed=args.nearby_speed if nearby else data.get("speed"))
                     rows.append(r)
                     print(table([r]).splitlines()[-1], file=sys.stderr, flush=True)
