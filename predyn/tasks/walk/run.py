@@ -560,8 +560,8 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
     whose figures nobody asked for: 2 s of the sagittal walk's 5).
     """
     t0 = time.perf_counter()
-    first_nodes = cfg.transcription.first_nodes
-    if first_nodes is not None and first_nodes < cfg.transcription.nodes:
+    first_nodes = cfg.transcription.first_nodes  # (below nodes: the schema checks it)
+    if first_nodes is not None:
         coarse = on_mesh(cfg, first_nodes, max(cfg.solver.tolerance, COARSE_TOLERANCE))
         return refine(cfg, run(coarse, Path(out) / COARSE_DIR,
                                log=log, cold=cold, plots=False), out, log, t0, cold, plots)
