@@ -133,7 +133,7 @@ def polish(name: str, config: Path, dest: Path) -> dict[str, object]:
 
     A polish that ends at a higher optimum (a warm start without multipliers can drift: a
     1.1 m/s entry climbed from 0.14254 to 0.14319 s in 71 iterations) is reported and not
-    kept: the entry stays as it was.
+    kept: the entry stays as it was, unless it has no multipliers yet (a new entry).
     """
     t0 = time.perf_counter()
     entry = Solution.load(dest)
@@ -145,11 +145,17 @@ def polish(name: str, config: Path, dest: Path) -> dict[str, object]:
                "wall_s": round(time.perf_counter() - t0, 1), "objective": step.objective}
         print(f"{name:20s} polish     {step.status:28s} {step.iterations:4d} it "
               f"{row['wall_s']:7.1f} s objective {step.objective:.4f}", flush=True)
-        rose = step.objective > entry.objective * (1 + POLISH_RISE)
+        # (an entry without multipliers, a new one, takes its polish whatever it costs: a
+        # walk from an entry without them stalls at the optimum, docs/walking.md, Speed)
+        rose = (step.objective > entry.objective * (1 + POLISH_RISE)
+                and (dest / MULTIPLIERS).is_file())
         if rose:
             row["kept"] = False
             print(f"{name}: the polish rose from {entry.objective:.5f} to "
                   f"{step.objective:.5f}; the entry is left as it was", flush=True)
+        elif step.objective > entry.objective * (1 + POLISH_RISE):
+            print(f"{name}: the polish rose from {entry.objective:.5f} to "
+                  f"{step.objective:.5f}; kept, as the entry had no multipliers", flush=True)
         if step.converged and step.multipliers is not None and not rose:
             # the polish's start gave its NLP's scales: kept beside, so that a walk started
             # from the entry builds the very NLP the multipliers belong to

@@ -411,6 +411,21 @@ FOREFOOT_MASS_SHARE = 0.15
 HEAD_JOINT_FROM_VERTEX = 0.55  # x head+neck length
 NECK_MASS_SHARE = 0.20
 CLAVICLE_SHARE = 0.04  # of the upper trunk, each
+#: Trunk segments as drawn: (depth along x, width along y) of each box, x stature. Centred
+#: on the segment's frame in x and y; the arms' clearance from the trunk uses the same boxes.
+TRUNK_BOXES = {"pelvis": (0.115, 2 * HIP_HALF_WIDTH + 0.07), "lumbar1": (0.105, 0.150),
+               "lumbar2": (0.105, 0.150), "lower_thorax": (0.115, 0.160),
+               "thorax": (0.120, 0.170)}
+ELBOW_RADIUS = 0.021  # x stature (the drawn elbow)
+FOREARM_RADIUS = 0.019  # x stature (the drawn forearm, at the wrist)
+#: Limb points kept outside trunk segments (``arm_trunk_clearances``): the elbow and the
+#: wrist outside each segment from the pelvis to the lower thorax, the heights a walking arm's
+#: elbow and wrist pass (each segment taken as a vertical column: the trunk's segments are
+#: stacked, so outside all of them is outside the trunk).
+ARM_TRUNK_SEGMENTS = ("pelvis", "lumbar1", "lumbar2", "lower_thorax")
+ARM_TRUNK_PAIRS = tuple((limb, segment, radius)
+                        for limb, radius in (("forearm", ELBOW_RADIUS), ("hand", FOREARM_RADIUS))
+                        for segment in ARM_TRUNK_SEGMENTS)
 L5S1_ABOVE_HIP = 0.5  # x lower trunk length
 T12L1_ABOVE_OMPHALION = 0.55  # x mid trunk length
 T6T7_ABOVE_XIPHOID = 0.33  # x upper trunk length
@@ -433,6 +448,24 @@ class _Segment:
     pieces: list[MassPiece]
     visuals: list[Visual] = field(default_factory=list)
     points: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+def arm_trunk_clearances(stature: float = DEFAULT_STATURE) -> list[tuple[str, str, float, float]]:
+    """Where human55's arms meet its trunk: (limb frame, trunk segment frame, half depth m,
+    half width m) for both sides, from the drawn geometry (``TRUNK_BOXES``, the limb radii),
+    each box half size grown by the limb's radius at the point.
+
+    The limb frame's origin is the joint: ``*_forearm`` the elbow, ``*_hand`` the wrist. At
+    rest the wrist hangs 0.110 H from the midline, 0.005 H outside the pelvis box grown by
+    the forearm (0.105 H): a hanging arm is clear, an arm swung across the body is not.
+    """
+    out = []
+    for side in ("left", "right"):
+        for limb, segment, radius in ARM_TRUNK_PAIRS:
+            depth, width = TRUNK_BOXES[segment]
+            out.append((f"{side}_{limb}", segment, (depth / 2 + radius) * stature,
+                        (width / 2 + radius) * stature))
+    return out
 
 
 def _p(*xyz: float) -> np.ndarray:
@@ -505,16 +538,17 @@ def _body(stature: float, mass: float) -> dict[str, _Segment]:
         return Visual("box", (sx * H, sy * H, z1 - z0), (x, 0.0, (z0 + z1) / 2 - origin_z),
                       material)
 
+    tb = TRUNK_BOXES
     seg["pelvis"] = _Segment("pelvis", _p(0, 0, z_hip), [lower[1]], [
-        box(0.115, 2 * HIP_HALF_WIDTH + 0.07, z_hip - 0.03 * H, z_l5s1, z_hip, "trousers")])
+        box(*tb["pelvis"], z_hip - 0.03 * H, z_l5s1, z_hip, "trousers")])
     seg["lumbar1"] = _Segment("lumbar1", _p(0, 0, z_l5s1), [lower[0]], [
-        box(0.105, 0.150, z_l5s1, z_l3l4, z_l5s1, "shirt")])
+        box(*tb["lumbar1"], z_l5s1, z_l3l4, z_l5s1, "shirt")])
     seg["lumbar2"] = _Segment("lumbar2", _p(0, 0, z_l3l4), [mid[1]], [
-        box(0.105, 0.150, z_l3l4, z_t12l1, z_l3l4, "shirt")])
+        box(*tb["lumbar2"], z_l3l4, z_t12l1, z_l3l4, "shirt")])
     seg["lower_thorax"] = _Segment("lower_thorax", _p(0, 0, z_t12l1), [mid[0], upper[1]], [
-        box(0.115, 0.160, z_t12l1, z_t6t7, z_t12l1, "shirt")])
+        box(*tb["lower_thorax"], z_t12l1, z_t6t7, z_t12l1, "shirt")])
     seg["thorax"] = _Segment("thorax", _p(0, 0, z_t6t7), [upper[0]], [
-        box(0.120, 0.170, z_t6t7, z_c7 - 0.01 * H, z_t6t7, "shirt")])
+        box(*tb["thorax"], z_t6t7, z_c7 - 0.01 * H, z_t6t7, "shirt")])
 
     # Head and neck: de Leva head+neck (vertex -> C7) split at the head joint.
     hn = DE_LEVA_MALE["head_neck"]
@@ -557,8 +591,9 @@ def _body(stature: float, mass: float) -> dict[str, _Segment]:
     seg["left_forearm"] = _Segment(
         "left_forearm", _p(0, y_gh, z_elbow),
         [_vertical_piece("forearm", M, _p(0, y_gh, z_elbow), L["forearm"])],
-        [Visual("sphere", (0.021 * H,), (0.0, 0.0, 0.0), "skin"),
-         Visual("cylinder", (0.019 * H, L["forearm"]), (0.0, 0.0, -L["forearm"] / 2), "skin")])
+        [Visual("sphere", (ELBOW_RADIUS * H,), (0.0, 0.0, 0.0), "skin"),
+         Visual("cylinder", (FOREARM_RADIUS * H, L["forearm"]), (0.0, 0.0, -L["forearm"] / 2),
+                "skin")])
     hand_len = 0.108 * H  # wrist -> fingertip (Drillis & Contini)
     seg["left_hand"] = _Segment(
         "left_hand", _p(0, y_gh, z_wrist),

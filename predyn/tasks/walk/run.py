@@ -60,6 +60,7 @@ from predyn.task import (
     TorqueSquare,
     WeightedSum,
 )
+from predyn.task.constraints.body_clearance import BodyClearance, Clearance
 from predyn.task.contact import (
     ContactForceSquare,
     ContactPoint,
@@ -264,6 +265,9 @@ def build(cfg: WalkConfig, out: Path | None = None,
     q_start = np.full(skeleton.nq, np.nan)
     q_start[tx] = 0.0
     constraints = [symmetry, BoundaryCondition("start", q=q_start)]
+    clearance = arm_clearance(cfg, skeleton)
+    if clearance is not None:
+        constraints.append(clearance)
 
     if stride:
         scale_torque_capacity(skeleton, actuated, cfg.torque_capacity, file)
@@ -321,6 +325,24 @@ def build(cfg: WalkConfig, out: Path | None = None,
                           step_length, step_time, body_weight, passive,
                           point_kinds={p.frame: k for p, k in zip(points, kinds, strict=True)},
                           gait_schedule=gait)
+
+
+def arm_clearance(cfg: WalkConfig, skeleton: Skeleton) -> BodyClearance | None:
+    """The arms kept outside the trunk (``arm_clearance``), or None: switched off, or a
+    model without arms or not predyn's (its trunk's size unknown). The step's end is its
+    start's image (mirror or periodic), so its last point's rows are left out."""
+    if not cfg.arm_clearance:
+        return None
+    body = subject_body(cfg)[2]
+    pairs = human55.arm_trunk_clearances(body[0]) if body is not None else []
+    model = skeleton.model
+    if not pairs or not all(model.existFrame(f) for p in pairs for f in p[:2]):
+        if "arm_clearance" in cfg.model_fields_set:
+            raise ConfigError("the arms' clearance from the trunk needs predyn's human55 "
+                              "model (its arms and trunk segments); set false for this model",
+                              file=str(config_path(cfg)), key="arm_clearance")
+        return None
+    return BodyClearance(model, [Clearance(*p) for p in pairs], cyclic_end=True)
 
 
 def walk_ground(cfg: WalkConfig, step_length: float) -> Ground:
@@ -458,6 +480,7 @@ def sagittal_stage_config(cfg: WalkConfig, pred: WalkPrediction,
                           file=str(config_path(cfg)), key="solver.initial_guess")
     data["subject"] = {"stature": body[0], "mass": body[1]}
     data["contact"]["forefoot_points"] = keep
+    data["arm_clearance"] = False  # (the sagittal model has no arms)
     data["loads"] = [ld for ld in data["loads"] if ld["segment"] in ("pelvis", "torso")]
     if data["joint_ranges"]:  # keep the ranges of DOF the sagittal model has
         sagittal = _sagittal_dofs(cfg)

@@ -198,6 +198,10 @@ class WalkConfig(Strict):
     loads: list[LoadConfig] = []
     passive_moments: PassiveConfig = PassiveConfig()
     actuators: ActuatorConfig = ActuatorConfig()
+    #: the arms kept outside the trunk: elbow and wrist beside the drawn trunk segments
+    #: (human55's ``arm_trunk_clearances``; BodyClearance). A body cannot pass its arms
+    #: through itself; a model without arms (the sagittal ones) has nothing to keep out
+    arm_clearance: Flag = True
     #: joint ranges narrower than the model's, in degrees (rotations) or metres
     #: (translations): declared information about the task, e.g. arms at the sides. Each
     #: applies to the named DOF and to its left-right twin (the step is symmetric).

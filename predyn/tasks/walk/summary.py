@@ -16,6 +16,7 @@ import numpy as np
 from predyn.grf import CONTACT_THRESHOLD_BW, force_peaks
 from predyn.solution import Solution
 from predyn.solution.units import column
+from predyn.task.constraints.body_clearance import BodyClearance
 from predyn.task.contact import Ground, Stairs
 from predyn.tasks.walk.guess import SIDES
 
@@ -26,23 +27,49 @@ if TYPE_CHECKING:
 FINE = 10
 
 
-def _inside(point: np.ndarray, polygon: np.ndarray, tol: float = 1e-6) -> bool:
-    """Is the 2-D point in the convex hull of the polygon's vertices (or on its segment)?"""
-    from scipy.spatial import ConvexHull, QhullError
+def _convex_hull(pts: np.ndarray) -> np.ndarray:
+    """Vertices of the convex hull of distinct 2-D points, counter-clockwise (Andrew's
+    monotone chain); fewer than 3 when they are collinear."""
+    order = np.lexsort((pts[:, 1], pts[:, 0]))
+    p = pts[order]
 
+    def cross(o: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+        return float((a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]))
+
+    def chain(points: np.ndarray) -> list[np.ndarray]:
+        out: list[np.ndarray] = []
+        for x in points:
+            while len(out) >= 2 and cross(out[-2], out[-1], x) <= 1e-15:
+                out.pop()
+            out.append(x)
+        return out
+
+    lower, upper = chain(p), chain(p[::-1])
+    return np.array(lower[:-1] + upper[:-1])
+
+
+def _inside(point: np.ndarray, polygon: np.ndarray, tol: float = 1e-6) -> bool:
+    """Is the 2-D point in the convex hull of the polygon's vertices (or on its segment)?
+
+    Within ``tol`` (m) of the hull's edges counts as inside; a hull of collinear points is
+    a segment, and a point within 0.1 mm of it is on it.
+    """
     pts = np.unique(np.round(polygon, 9), axis=0)
     if len(pts) == 1:
         return bool(np.linalg.norm(point - pts[0]) <= 1e-4)
-    try:
-        hull = ConvexHull(pts)
-    except QhullError:  # collinear: a segment
+    hull = _convex_hull(pts)
+    if len(hull) < 3:  # collinear: a segment
         d = pts[-1] - pts[0]
         t = np.dot(pts - pts[0], d) / np.dot(d, d)
         a, b = pts[0] + t.min() * d, pts[0] + t.max() * d
         seg = b - a
         s = np.clip(np.dot(point - a, seg) / np.dot(seg, seg), 0.0, 1.0)
         return bool(np.linalg.norm(point - (a + s * seg)) <= 1e-4)
-    return bool(np.all(hull.equations[:, :2] @ point + hull.equations[:, 2] <= tol))
+    edges = np.roll(hull, -1, axis=0) - hull
+    rel = point - hull
+    # outward distance of the point from each edge's line (counter-clockwise hull)
+    outside = -(edges[:, 0] * rel[:, 1] - edges[:, 1] * rel[:, 0]) / np.linalg.norm(edges, axis=1)
+    return bool(np.all(outside <= tol))
 
 
 def cop_inside(wrench: dict[str, dict[str, np.ndarray]], loaded_tol: float) -> bool:
@@ -194,6 +221,10 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: 
     clearance = nosing_clearance(contact.ground, x)
     if clearance is not None:
         summary["nosing_clearance_m"] = clearance
+    arms = next((c for c in pred.problem.constraints if isinstance(c, BodyClearance)), None)
+    if arms is not None:
+        # (r_x/a)^2 + (r_y/b)^2 of the arms' points on the fine grid: >= 1 outside the trunk
+        summary["arm_clearance_min"] = float(np.min(arms.values(s["q"])))
     if pred.config.name:
         summary["name"] = pred.config.name
     return summary

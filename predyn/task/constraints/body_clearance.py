@@ -1,0 +1,103 @@
+r"""Body clearance: points of a limb kept outside a body segment (the arms outside the trunk).
+
+A segment of the trunk is, for this purpose, an elliptic cylinder along its own z axis: half
+depth :math:`a` (m, along the segment's x, forward) and half width :math:`b` (m, along y,
+leftward). A limb point :math:`p` (the origin of a frame, e.g. the wrist) stays outside it,
+grown by the limb's own radius, at every collocation point:
+
+.. math::
+
+    r = R_s(q)^T \bigl(x_p(q) - x_s(q)\bigr), \qquad
+    \left(\frac{r_x}{a}\right)^2 + \left(\frac{r_y}{b}\right)^2 \ge 1,
+
+with :math:`x_s, R_s` the segment frame's world position and orientation. The row is
+dimensionless and O(1). Real arms cannot pass through the body: a rigid-body model can, and
+an effort optimum then swings the arms across the trunk, whose horizontal arcs carry the
+angular momentum about the vertical that a hanging arm swinging beside the body cannot
+(docs/walking.md, Physiology). Like the feet's separation, it is a fact of the body, not of
+gait data.
+
+Under a cyclic end (a mirrored or periodic step) the last point's rows are the first point's
+image and are left out (``cyclic_end``): repeated rows are linearly dependent when active.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import casadi as ca
+import numpy as np
+
+from predyn.dynamics.kinematics import frame_id, frame_placement, frame_positions
+from predyn.task.constraints.base import Constraint
+
+if TYPE_CHECKING:
+    import pinocchio as pin
+
+    from predyn.transcription.base import SymbolicTrajectory
+
+
+@dataclass(frozen=True)
+class Clearance:
+    """The origin of frame ``point`` outside the elliptic cylinder of frame ``segment`` with
+    half depth ``half_depth`` (x) and half width ``half_width`` (y), both in m and already
+    grown by the limb's radius at the point."""
+
+    point: str
+    segment: str
+    half_depth: float
+    half_width: float
+
+    def __post_init__(self) -> None:
+        if not (self.half_depth > 0 and self.half_width > 0):
+            raise ValueError(f"clearance of {self.point!r} from {self.segment!r}: half depth "
+                             f"and half width must be > 0 m, got {self.half_depth}, "
+                             f"{self.half_width}")
+
+
+def clearance_function(model: pin.Model, clearances: Sequence[Clearance]) -> ca.Function:
+    """``Function(q) -> c`` (n x 1): (r_x/a)^2 + (r_y/b)^2 of every clearance (>= 1: clear)."""
+    for c in clearances:
+        for frame in (c.point, c.segment):
+            frame_id(model, frame)  # a missing frame raises ModelError naming it
+    q = ca.SX.sym("q", model.nq)
+    points = frame_positions(model, [c.point for c in clearances])(q)
+    rows = []
+    for k, c in enumerate(clearances):
+        x_s, R_s = frame_placement(model, c.segment)(q)
+        r = ca.mtimes(R_s.T, points[:, k] - x_s)
+        rows.append((r[0] / c.half_depth) ** 2 + (r[1] / c.half_width) ** 2)
+    return ca.Function("body_clearance", [q], [ca.vertcat(*rows)], ["q"], ["c"])
+
+
+class BodyClearance(Constraint):
+    """Limb points outside body segments at every collocation point (module docstring).
+
+    Args:
+        model: the kinematic model (its frames must include every point and segment).
+        clearances: the point-segment pairs.
+        cyclic_end: the task's end is its start's image (mirror or periodic): the last
+            point's rows are left out.
+    """
+
+    name = "body_clearance"
+
+    def __init__(self, model: pin.Model, clearances: Sequence[Clearance],
+                 cyclic_end: bool = False):
+        if not clearances:
+            raise ValueError("BodyClearance needs at least one clearance")
+        self.clearances = list(clearances)
+        self.cyclic_end = bool(cyclic_end)
+        self.function = clearance_function(model, self.clearances)
+
+    def impose(self, traj: SymbolicTrajectory) -> None:
+        M = traj.n_points - 1 if self.cyclic_end else traj.n_points
+        values = self.function.map(M)(traj.q[:, :M])
+        traj.add_constraint(self.name, ca.vec(values), lower=1.0, upper=np.inf)
+
+    def values(self, q: np.ndarray) -> np.ndarray:
+        """(n, points) clearance values of a motion q (nq x points): >= 1 is clear."""
+        q = np.asarray(q, float)
+        return np.asarray(self.function.map(q.shape[1])(q))

@@ -1,0 +1,40 @@
+"""The walk summary's geometry (predyn.tasks.walk.summary)."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import ConvexHull
+
+from predyn.tasks.walk.summary import _inside
+
+
+def test_inside_agrees_with_scipy_convex_hull_on_random_supports() -> None:
+    # 2-6 contact points of a foot, a point near them: the hull's own test as the reference
+    rng = np.random.default_rng(11)
+    seen = {True: 0, False: 0}
+    for _ in range(400):
+        pts = rng.normal(size=(int(rng.integers(3, 7)), 2)) * 0.05
+        point = rng.normal(size=2) * 0.04
+        hull = ConvexHull(pts)
+        expected = bool(np.all(hull.equations[:, :2] @ point + hull.equations[:, 2] <= 1e-6))
+        assert _inside(point, pts) is expected
+        seen[expected] += 1
+    assert min(seen.values()) > 50  # both answers were tested
+
+
+def test_inside_a_segment_and_a_point() -> None:
+    seg = np.array([[0.0, 0.0], [0.1, 0.0], [0.05, 0.0]])  # collinear: a segment
+    assert _inside(np.array([0.07, 0.00005]), seg)
+    assert not _inside(np.array([0.07, 0.001]), seg)
+    assert not _inside(np.array([0.12, 0.0]), seg)
+    one = np.array([[0.02, 0.03], [0.02, 0.03]])
+    assert _inside(np.array([0.02, 0.03]), one)
+    assert not _inside(np.array([0.02, 0.031]), one)
+
+
+def test_inside_the_edges_and_corners_of_a_square() -> None:
+    square = np.array([[0.0, 0.0], [0.1, 0.0], [0.1, 0.1], [0.0, 0.1], [0.05, 0.05]])
+    assert _inside(np.array([0.1, 0.05]), square)          # on an edge
+    assert _inside(np.array([0.1 + 5e-7, 0.05]), square)   # within the tolerance
+    assert not _inside(np.array([0.1 + 5e-6, 0.05]), square)
+    assert _inside(np.array([0.0, 0.0]), square)           # a corner
