@@ -45,7 +45,10 @@ changes every run's solves the way a probe of docs/walking.md (Speed, tried and 
 did: ``degenerate-hessian`` adds one free variable that enters nothing, so that the KKT
 matrix is singular at δ_w = 0 and IPOPT's degeneracy test keeps the Hessian perturbed from
 iteration to iteration ("Dh"); ``stretched-multipliers=P`` multiplies the library entry's
-multipliers by (T_task / T_entry)^P.
+multipliers by (T_task / T_entry)^P; ``fine-multipliers`` solves a warm start without
+multipliers (the fine mesh of a refinement) twice from the same start, the second time with
+the first's own multipliers at its optimum: the best a transfer of the coarse mesh's
+multipliers could do (the last solve is the one reported).
 
 Ratios against a reference of the same run: ``library`` / ``cold`` and ``+mult`` / ``-mult``
 (iterations and wall). Prints a table and, last, one JSON line with every figure.
@@ -165,7 +168,7 @@ def child(spec: dict) -> dict:
 
 
 #: ``--probe`` names (docs/walking.md, Speed: tried and not kept)
-PROBES = ("degenerate-hessian", "stretched-multipliers")
+PROBES = ("degenerate-hessian", "stretched-multipliers", "fine-multipliers")
 
 
 def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
@@ -211,6 +214,24 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
             return {k: v * r for k, v in lam.items()}
 
         gait_library.library_multipliers = stretched
+    elif name == "fine-multipliers":
+        from predyn.study import Study
+
+        plain_study_solve = Study.solve
+
+        def oracle(self, guess=None, keep_failed=None, raise_on_failure=False,  # noqa: ANN001, ANN202
+                   warm_start=False, multipliers=None):
+            # a warm solve without multipliers (the fine mesh of a refinement) again from the
+            # same start, now with its own optimum's multipliers: what a perfect transfer of
+            # the coarse mesh's multipliers could at best give
+            sol = plain_study_solve(self, guess, keep_failed, raise_on_failure, warm_start,
+                                    multipliers)
+            if warm_start and multipliers is None and sol.converged and sol.multipliers:
+                return plain_study_solve(self, guess, keep_failed, raise_on_failure,
+                                         warm_start, sol.multipliers)
+            return sol
+
+        Study.solve = oracle
     else:
         raise ValueError(f"--probe: expected one of {PROBES}, got {probe!r}")
 
@@ -297,7 +318,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--ipopt", action="append", default=[], metavar="NAME=VALUE",
                     help="a further IPOPT option for every run (solver.ipopt)")
     ap.add_argument("--probe", help="a change that was tried and not kept, for every run: "
-                    "degenerate-hessian, stretched-multipliers=POWER (module docstring)")
+                    "degenerate-hessian, stretched-multipliers=POWER, fine-multipliers "
+                    "(module docstring)")
     ap.add_argument("--no-log", action="store_true",
                     help="no IPOPT log (no factorization counts), to see what it costs")
     ap.add_argument("--child", help=argparse.SUPPRESS)

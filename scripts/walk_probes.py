@@ -5,6 +5,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
     python scripts/walk_probes.py hip-rotation [--out DIR]     # 55 DOF, clinical hip-rotation stops
     python scripts/walk_probes.py spine-rotation-cost [--out DIR]  # 55 DOF, spine rotations free
     python scripts/walk_probes.py free-moment DIR              # the feet's free moment of a walk
+    python scripts/walk_probes.py yaw-momentum DIR             # angular momentum about the
+                                                               # vertical, by segment group
     python scripts/walk_probes.py soft-leg-stops [--out DIR]   # 55 DOF, leg ranges ended by
                                                                # the passive moments only
     python scripts/walk_probes.py turn-cost [--out DIR]        # 55 DOF, what the pelvis turn
@@ -22,6 +24,9 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
   cost of the four spine rotations set to 0.
 - ``free-moment``: per foot, the vertical moment of its contact forces about its centre of
   pressure (N m), from a walk's result folder.
+- ``yaw-momentum``: per segment group of human55 (pelvis, trunk, head, arms, legs), the
+  extremes of its angular momentum about the vertical through the body's centre of mass
+  (kg m^2/s) over a walk's step, and the whole body's, also over m v H.
 - ``turn-cost``: ``configs/walk.yaml`` from the library as shipped and with the pelvis
   rotation held to -10..10 deg (a declared range, the build script's ``pelvis-held``);
   per joint group of human55 the effort term of each, sum over its DOF of
@@ -204,17 +209,59 @@ def free_moment(folder: Path) -> dict[str, object]:
     return out
 
 
+#: segment groups of human55 for ``yaw-momentum``, by a part of their joints' names
+YAW_GROUPS = {"pelvis": ("pelvis",), "trunk": ("l5s1", "l3l4", "t12l1", "t6t7"),
+              "head": ("neck", "head"), "arms": ("clavicle", "shoulder", "elbow", "wrist"),
+              "legs": ("hip", "knee", "ankle", "subtalar", "toe")}
+
+
+def yaw_momentum(folder: Path) -> dict[str, object]:
+    """Per segment group the extremes of L_z (kg m^2/s), the angular momentum about the
+    vertical through the whole body's centre of mass, over the step of a walk's folder:
+    L_z = sum_i ((R_i h_i)_angular - c x (R_i h_i)_linear)_z, h_i = I_i v_i (Pinocchio's
+    spatial inertia and velocity of each body), c the centre of mass."""
+    import pinocchio as pin
+
+    step = Solution.load(folder)
+    model = pin.buildModelFromUrdf(step.model_path)
+    data = model.createData()
+
+    def group(joint: str) -> str:
+        return next((g for g, keys in YAW_GROUPS.items() if any(k in joint for k in keys)),
+                    "other")
+
+    names = list(YAW_GROUPS) + ["other"]
+    L = np.zeros((len(names), step.t.size))
+    for j in range(step.t.size):
+        pin.forwardKinematics(model, data, step.q[:, j], step.v[:, j])
+        c = pin.centerOfMass(model, data, step.q[:, j])
+        for i in range(1, model.njoints):
+            h = data.oMi[i].act(model.inertias[i] * data.v[i])
+            L[names.index(group(model.names[i])), j] += (h.angular[2]
+                                                         - np.cross(c, h.linear)[2])
+    total = L.sum(axis=0)
+    mvh = step.summary["subject"]["mass"] * step.summary["speed_m_s"] * \
+        step.summary["subject"]["stature"]
+    out = {g: {"min": float(L[k].min()), "max": float(L[k].max())}
+           for k, g in enumerate(names) if np.any(L[k])}
+    out["whole body"] = {"min": float(total.min()), "max": float(total.max()),
+                         "max_abs_per_mvh": float(np.abs(total).max() / mvh)}
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("probe", choices=("ankle-bound", "hip-rotation", "spine-rotation-cost",
-                                      "soft-leg-stops", "turn-cost", "free-moment"))
-    ap.add_argument("folder", nargs="?", type=Path, help="free-moment: a walk's result folder")
+                                      "soft-leg-stops", "turn-cost", "free-moment",
+                                      "yaw-momentum"))
+    ap.add_argument("folder", nargs="?", type=Path,
+                    help="free-moment, yaw-momentum: a walk's result folder")
     ap.add_argument("--out", type=Path, default=Path("out/walk_probes"))
     args = ap.parse_args(argv)
-    if args.probe == "free-moment":
+    if args.probe in ("free-moment", "yaw-momentum"):
         if args.folder is None:
-            ap.error("free-moment needs a walk's result folder")
-        result = free_moment(args.folder)
+            ap.error(f"{args.probe} needs a walk's result folder")
+        result = (free_moment if args.probe == "free-moment" else yaw_momentum)(args.folder)
     else:
         run = {"ankle-bound": ankle_bound, "hip-rotation": hip_rotation,
                "spine-rotation-cost": spine_rotation_cost,

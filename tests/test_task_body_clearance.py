@@ -8,7 +8,12 @@ import pytest
 
 from predyn.errors import ModelError
 from predyn.skeleton.human55 import DEFAULT_STATURE, arm_trunk_clearances
-from predyn.task.constraints.body_clearance import BodyClearance, Clearance, clearance_function
+from predyn.task.constraints.body_clearance import (
+    SMOOTH_MIN_SHARPNESS,
+    BodyClearance,
+    Clearance,
+    clearance_function,
+)
 from tests.conftest import human55_model
 
 
@@ -87,7 +92,8 @@ def test_rows_at_every_point_but_the_last_under_a_cyclic_end(model, clearances) 
     for cyclic, points in ((True, 6), (False, 7)):
         traj = Traj()
         BodyClearance(model, clearances, cyclic_end=cyclic).impose(traj)
-        assert traj.rows == [("body_clearance", len(clearances) * points, 1.0, np.inf)]
+        # one row a limb point (the smooth minimum over its segments)
+        assert traj.rows == [("body_clearance", 4 * points, 1.0, np.inf)]
 
 
 def test_a_missing_frame_or_an_empty_size_is_refused(model) -> None:
@@ -95,3 +101,21 @@ def test_a_missing_frame_or_an_empty_size_is_refused(model) -> None:
         clearance_function(model, [Clearance("left_paw", "pelvis", 0.1, 0.1)])
     with pytest.raises(ValueError, match="must be > 0 m"):
         Clearance("left_hand", "pelvis", 0.0, 0.1)
+
+
+def test_a_point_s_row_is_the_smooth_minimum_over_its_segments(model, clearances) -> None:
+    each = clearance_function(model, clearances)
+    constraint = BodyClearance(model, clearances)
+    assert constraint.points == ["left_forearm", "left_hand", "right_forearm", "right_hand"]
+    rng = np.random.default_rng(5)
+    lo, hi = model.lowerPositionLimit, model.upperPositionLimit
+    q = (lo[:, None] + rng.random((model.nq, 6)) * (hi - lo)[:, None])
+    q = np.hstack([q, np.zeros((model.nq, 1))])
+    rows = constraint.values(q)
+    per_pair = np.asarray(each.map(q.shape[1])(q))
+    for i, point in enumerate(constraint.points):
+        mine = per_pair[[k for k, c in enumerate(clearances) if c.point == point]]
+        lowest = mine.min(axis=0)
+        # a lower bound within log(n) / beta, and equal when one segment is much the nearest
+        assert np.all(rows[i] <= lowest + 1e-12)
+        assert np.all(rows[i] >= lowest - np.log(len(mine)) / SMOOTH_MIN_SHARPNESS - 1e-12)

@@ -53,24 +53,26 @@ def test_nlp_is_well_posed(tmp_path: Path) -> None:
 
 
 def test_the_arms_are_kept_outside_the_trunk(tmp_path: Path) -> None:
-    """arm_clearance (default on): elbow and wrist rows at every point but the last (the
-    mirror's image of the first), >= 1; off, no rows; the kinematic guess's hanging arms
-    satisfy them."""
+    """arm_clearance: true: a row per elbow and wrist at every point but the last (the
+    mirror's image of the first), >= 1; off (the default), no rows but the check kept for
+    the summary; the kinematic guess's hanging arms satisfy them."""
     from predyn.skeleton.human55 import arm_trunk_clearances
 
-    pred = _prediction(tmp_path, nodes=4)
+    data = human55_walk_data(4, arm_clearance=True)
+    data["solver"] = {**data.get("solver", {}), "progress_every": 0}
+    pred = walk.build(load_config(write_config(tmp_path, data, "on.yaml")), tmp_path / "on",
+                      log=None)
     guess = walk.kinematic_guess(pred)
     nlp = pred.study.transcription.transcribe(pred.problem, guess)
     rows = nlp.constraint_groups["body_clearance"]
-    pairs = len(arm_trunk_clearances())
-    assert rows.stop - rows.start == pairs * (2 * 4 + 1 - 1)
+    points = {c[0] for c in arm_trunk_clearances()}  # elbows and wrists
+    assert len(points) == 4 and rows.stop - rows.start == 4 * (2 * 4 + 1 - 1)
     assert np.all(nlp.lbg[rows] == 1.0) and np.all(np.isinf(nlp.ubg[rows]))
     g0 = np.asarray(ca.Function("g", [nlp.x], [nlp.g])(nlp.x0)).ravel()
     assert g0[rows].min() >= 1.0
-    data = human55_walk_data(4, arm_clearance=False)
-    off = walk.build(load_config(write_config(tmp_path, data, "off.yaml")), tmp_path / "o",
-                     log=None)
+    off = _prediction(tmp_path, nodes=4)
     assert not any(type(c).__name__ == "BodyClearance" for c in off.problem.constraints)
+    assert off.arm_check is not None and off.arm_check.points == pred.arm_check.points
 
 
 def test_arm_clearance_on_a_model_without_arms_is_an_error(tmp_path: Path) -> None:
@@ -143,15 +145,16 @@ def test_shipped_config_converges(tmp_path: Path) -> None:
     result = compare_folder(tmp_path / "out", figure=False)
     f = {x["name"]: x["value"] for x in result["features"] if x["available"]}
     assert result["summary"]["features_within_2sd"] >= 25
-    # 45 deg since the arms stay outside the trunk (49 deg before, 53 before the passive-
-    # moment and acceleration cost): the issue's band is 50-70 deg (docs/walking.md, Results)
-    assert 44.0 <= f["knee_swing_peak"] <= 70.0
+    # 49 deg since the passive-moment and acceleration cost (53 deg before): the issue's band
+    # is 50-70 deg (docs/walking.md, Results)
+    assert 45.0 <= f["knee_swing_peak"] <= 70.0
     assert 66.0 <= f["knee_swing_peak_timing"] <= 78.0
     assert f["knee_terminal_swing_min"] < 10.0
-    # the arms outside the trunk (at the collocation points exactly, between them nearly);
-    # held behind the back, elbows bent to 81 deg: not the issue's <= 60 deg (Results)
-    assert s["arm_clearance_min"] > 0.95
-    assert f["shoulder_abduction_max"] <= 25.0 and f["elbow_flexion_max"] <= 90.0
+    # a known flaw, measured: an elbow passes through the trunk (arm_clearance is off by
+    # default; docs/walking.md, Physiology). When this fails the walk keeps its arms out:
+    # say so in the docs and assert >= 1 here
+    assert 0.0 <= s["arm_clearance_min"] < 0.2
+    assert f["shoulder_abduction_max"] <= 25.0 and f["elbow_flexion_max"] <= 60.0
     assert f["shoulder_flexion_arc"] >= 10.0 and f["arm_leg_antiphase_r"] < 0.0
     assert 0.05 <= f["step_width"] <= 0.16
     assert f["vgrf_local_maxima"] == 2
@@ -160,7 +163,7 @@ def test_shipped_config_converges(tmp_path: Path) -> None:
     assert f["knee_moment_zigzag"] <= 0.2
     assert f["pelvic_tilt_range"] <= 4.6 + 2 * 1.2  # within 2 SD (obliquity, rotation: not)
     r = result["summary"]["curve_r"][result["summary"]["primary_set"]]
-    assert r["vgrf_bw"] >= 0.95 and r["hip_flexion"] >= 0.8 and r["knee_flexion"] >= 0.8
+    assert r["vgrf_bw"] >= 0.95 and r["hip_flexion"] >= 0.85 and r["knee_flexion"] >= 0.8
 
 
 

@@ -10,7 +10,19 @@ grown by the limb's own radius, at every collocation point:
     r = R_s(q)^T \bigl(x_p(q) - x_s(q)\bigr), \qquad
     \left(\frac{r_x}{a}\right)^2 + \left(\frac{r_y}{b}\right)^2 \ge 1,
 
-with :math:`x_s, R_s` the segment frame's world position and orientation. The row is
+with :math:`x_s, R_s` the segment frame's world position and orientation. A point kept
+outside several segments (the stacked trunk) has one row, the smooth minimum of its values
+:math:`c_k`,
+
+.. math::
+
+    c_p = m - \frac{1}{\beta} \log \sum_k e^{-\beta (c_k - m)} \ge 1, \qquad
+    m = \min_k c_k, \quad \beta = 50,
+
+a lower bound of :math:`\min_k c_k` within :math:`\log(n)/\beta`, smooth where the plain
+minimum is not (the shift :math:`m` cancels in every derivative). One row a point rather than
+one per segment: stacked segments of equal size (the two lumbar ones) give rows that are the
+same while the spine is straight, which are linearly dependent when active. The row is
 dimensionless and O(1). Real arms cannot pass through the body: a rigid-body model can, and
 an effort optimum then swings the arms across the trunk, whose horizontal arcs carry the
 angular momentum about the vertical that a hanging arm swinging beside the body cannot
@@ -57,6 +69,10 @@ class Clearance:
                              f"{self.half_width}")
 
 
+#: beta of the smooth minimum over a point's segments (module docstring)
+SMOOTH_MIN_SHARPNESS = 50.0
+
+
 def clearance_function(model: pin.Model, clearances: Sequence[Clearance]) -> ca.Function:
     """``Function(q) -> c`` (n x 1): (r_x/a)^2 + (r_y/b)^2 of every clearance (>= 1: clear)."""
     for c in clearances:
@@ -70,6 +86,31 @@ def clearance_function(model: pin.Model, clearances: Sequence[Clearance]) -> ca.
         r = ca.mtimes(R_s.T, points[:, k] - x_s)
         rows.append((r[0] / c.half_depth) ** 2 + (r[1] / c.half_width) ** 2)
     return ca.Function("body_clearance", [q], [ca.vertcat(*rows)], ["q"], ["c"])
+
+
+def point_rows(clearances: Sequence[Clearance]) -> list[str]:
+    """The points of ``clearances`` in the order of their rows (first appearance)."""
+    return list(dict.fromkeys(c.point for c in clearances))
+
+
+def smooth_min(values: ca.SX, beta: float = SMOOTH_MIN_SHARPNESS) -> ca.SX:
+    """m - log(sum exp(-beta (c_k - m))) / beta, m = min c_k (module docstring)."""
+    if values.numel() == 1:
+        return values
+    m = ca.mmin(values)
+    return m - ca.log(ca.sum1(ca.exp(-beta * (values - m)))) / beta
+
+
+def point_clearance_function(model: pin.Model, clearances: Sequence[Clearance]) -> ca.Function:
+    """``Function(q) -> c`` (one row a point, :func:`point_rows`): the smooth minimum of the
+    point's clearance values (>= 1: clear of every segment)."""
+    each = clearance_function(model, clearances)
+    q = ca.SX.sym("q", model.nq)
+    c = each(q)
+    rows = [smooth_min(ca.vertcat(*[c[k] for k, cl in enumerate(clearances)
+                                    if cl.point == point]))
+            for point in point_rows(clearances)]
+    return ca.Function("body_clearance_points", [q], [ca.vertcat(*rows)], ["q"], ["c"])
 
 
 class BodyClearance(Constraint):
@@ -90,7 +131,9 @@ class BodyClearance(Constraint):
             raise ValueError("BodyClearance needs at least one clearance")
         self.clearances = list(clearances)
         self.cyclic_end = bool(cyclic_end)
-        self.function = clearance_function(model, self.clearances)
+        #: the points, in the order of the rows
+        self.points = point_rows(self.clearances)
+        self.function = point_clearance_function(model, self.clearances)
 
     def impose(self, traj: SymbolicTrajectory) -> None:
         M = traj.n_points - 1 if self.cyclic_end else traj.n_points
@@ -98,6 +141,6 @@ class BodyClearance(Constraint):
         traj.add_constraint(self.name, ca.vec(values), lower=1.0, upper=np.inf)
 
     def values(self, q: np.ndarray) -> np.ndarray:
-        """(n, points) clearance values of a motion q (nq x points): >= 1 is clear."""
+        """(points, samples) row values of a motion q (nq x samples): >= 1 is clear."""
         q = np.asarray(q, float)
         return np.asarray(self.function.map(q.shape[1])(q))

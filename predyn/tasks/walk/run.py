@@ -118,6 +118,8 @@ class WalkPrediction:
     #: contact frame -> ``heel`` or ``forefoot`` (the gait schedule's kinds)
     point_kinds: dict[str, str] | None = None
     gait_schedule: GaitSchedule | None = None
+    #: the arms' clearance from the trunk, imposed or only measured (None: no such arms)
+    arm_check: BodyClearance | None = None
 
     @property
     def is_stride(self) -> bool:
@@ -265,9 +267,9 @@ def build(cfg: WalkConfig, out: Path | None = None,
     q_start = np.full(skeleton.nq, np.nan)
     q_start[tx] = 0.0
     constraints = [symmetry, BoundaryCondition("start", q=q_start)]
-    clearance = arm_clearance(cfg, skeleton)
-    if clearance is not None:
-        constraints.append(clearance)
+    arm_check = arm_trunk_check(cfg, skeleton)
+    if cfg.arm_clearance and arm_check is not None:
+        constraints.append(arm_check)
 
     if stride:
         scale_torque_capacity(skeleton, actuated, cfg.torque_capacity, file)
@@ -324,20 +326,20 @@ def build(cfg: WalkConfig, out: Path | None = None,
     return WalkPrediction(cfg, skeleton, problem, study, contact, symmetry, mirror, speed,
                           step_length, step_time, body_weight, passive,
                           point_kinds={p.frame: k for p, k in zip(points, kinds, strict=True)},
-                          gait_schedule=gait)
+                          gait_schedule=gait, arm_check=arm_check)
 
 
-def arm_clearance(cfg: WalkConfig, skeleton: Skeleton) -> BodyClearance | None:
-    """The arms kept outside the trunk (``arm_clearance``), or None: switched off, or a
-    model without arms or not predyn's (its trunk's size unknown). The step's end is its
-    start's image (mirror or periodic), so its last point's rows are left out."""
-    if not cfg.arm_clearance:
-        return None
+def arm_trunk_check(cfg: WalkConfig, skeleton: Skeleton) -> BodyClearance | None:
+    """The arms' clearance from the trunk (human55's ``arm_trunk_clearances`` for the
+    body's stature) on this model, or None for a model without arms or not predyn's (its
+    trunk's size unknown). Imposed with ``arm_clearance: true``; otherwise only measured
+    (the summary's ``arm_clearance_min``). The step's end is its start's image (mirror or
+    periodic), so its last point's rows are left out."""
     body = subject_body(cfg)[2]
     pairs = human55.arm_trunk_clearances(body[0]) if body is not None else []
     model = skeleton.model
     if not pairs or not all(model.existFrame(f) for p in pairs for f in p[:2]):
-        if "arm_clearance" in cfg.model_fields_set:
+        if cfg.arm_clearance:
             raise ConfigError("the arms' clearance from the trunk needs predyn's human55 "
                               "model (its arms and trunk segments); set false for this model",
                               file=str(config_path(cfg)), key="arm_clearance")

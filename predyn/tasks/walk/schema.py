@@ -198,10 +198,12 @@ class WalkConfig(Strict):
     loads: list[LoadConfig] = []
     passive_moments: PassiveConfig = PassiveConfig()
     actuators: ActuatorConfig = ActuatorConfig()
-    #: the arms kept outside the trunk: elbow and wrist beside the drawn trunk segments
-    #: (human55's ``arm_trunk_clearances``; BodyClearance). A body cannot pass its arms
-    #: through itself; a model without arms (the sagittal ones) has nothing to keep out
-    arm_clearance: Flag = True
+    #: keep the arms outside the trunk: elbow and wrist outside the drawn trunk segments
+    #: (human55's ``arm_trunk_clearances``; BodyClearance), a constraint at every point.
+    #: Off by default: the shipped walks swing an elbow through the trunk, and with it on
+    #: they carry the arms behind the back and the cold path stalls (docs/walking.md,
+    #: Physiology); the summary's ``arm_clearance_min`` measures it either way
+    arm_clearance: Flag = False
     #: joint ranges narrower than the model's, in degrees (rotations) or metres
     #: (translations): declared information about the task, e.g. arms at the sides. Each
     #: applies to the named DOF and to its left-right twin (the step is symmetric).

@@ -16,7 +16,6 @@ import numpy as np
 from predyn.grf import CONTACT_THRESHOLD_BW, force_peaks
 from predyn.solution import Solution
 from predyn.solution.units import column
-from predyn.task.constraints.body_clearance import BodyClearance
 from predyn.task.contact import Ground, Stairs
 from predyn.tasks.walk.guess import SIDES
 
@@ -221,10 +220,10 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: 
     clearance = nosing_clearance(contact.ground, x)
     if clearance is not None:
         summary["nosing_clearance_m"] = clearance
-    arms = next((c for c in pred.problem.constraints if isinstance(c, BodyClearance)), None)
-    if arms is not None:
-        # (r_x/a)^2 + (r_y/b)^2 of the arms' points on the fine grid: >= 1 outside the trunk
-        summary["arm_clearance_min"] = float(np.min(arms.values(s["q"])))
+    if pred.arm_check is not None:
+        # the elbows' and wrists' clearance rows on the fine grid, imposed or not: >= 1 is
+        # outside the trunk (below 1 an arm passes through it)
+        summary["arm_clearance_min"] = float(np.min(pred.arm_check.values(s["q"])))
     if pred.config.name:
         summary["name"] = pred.config.name
     return summary
