@@ -38,3 +38,11 @@ def test_inside_the_edges_and_corners_of_a_square() -> None:
     assert _inside(np.array([0.1 + 5e-7, 0.05]), square)   # within the tolerance
     assert not _inside(np.array([0.1 + 5e-6, 0.05]), square)
     assert _inside(np.array([0.0, 0.0]), square)           # a corner
+
+
+def test_the_report_says_when_an_arm_is_inside_the_trunk() -> None:
+    from predyn.tasks.walk.run import arm_warning
+
+    assert arm_warning(None) == "" and arm_warning(1.0) == "" and arm_warning(0.97) == ""
+    said = arm_warning(0.018)
+    assert "through the trunk" in said and "0.02 < 1" in said and "arm_clearance: true" in said

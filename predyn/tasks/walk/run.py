@@ -799,7 +799,21 @@ def report(solution: Solution) -> str:
             f"{grf.get('loading_peak', float('nan')):.2f} / "
             f"{grf.get('push_off_peak', float('nan')):.2f} BW, valley "
             f"{grf.get('valley', float('nan')):.2f} BW; "
-            f"EOM residual {s.get('dynamics_residual', float('nan')):.1e} N m")
+            f"EOM residual {s.get('dynamics_residual', float('nan')):.1e} N m"
+            + arm_warning(s.get("arm_clearance_min")))
+
+
+#: ``arm_clearance_min`` below which the report says an arm is inside the trunk (the rows
+#: hold at the collocation points; between them the fine grid may dip a little below 1)
+ARM_INSIDE = 0.95
+
+
+def arm_warning(clearance: float | None) -> str:
+    """The report's words on the arms' clearance from the trunk ('' when clear or unknown)."""
+    if clearance is None or clearance >= ARM_INSIDE:
+        return ""
+    return (f"; an arm passes through the trunk (arm_clearance_min {clearance:.2f} < 1; "
+            "arm_clearance: true keeps the arms out)")
 
 
 def interpolate_controls(sol: Solution, times: np.ndarray, name: str) -> np.ndarray:
