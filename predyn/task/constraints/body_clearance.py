@@ -23,11 +23,9 @@ a lower bound of :math:`\min_k c_k` within :math:`\log(n)/\beta`, smooth where t
 minimum is not (the shift :math:`m` cancels in every derivative). One row a point rather than
 one per segment: stacked segments of equal size (the two lumbar ones) give rows that are the
 same while the spine is straight, which are linearly dependent when active. The row is
-dimensionless and O(1). Real arms cannot pass through the body: a rigid-body model can, and
-an effort optimum then swings the arms across the trunk, whose horizontal arcs carry the
-angular momentum about the vertical that a hanging arm swinging beside the body cannot
-(docs/walking.md, Physiology). Like the feet's separation, it is a fact of the body, not of
-gait data.
+dimensionless and O(1). Real arms cannot pass through the body: a rigid-body model can,
+and the shipped 55-DOF walk swings an elbow through its lower back (docs/walking.md,
+Physiology). Like the feet's separation, it is a fact of the body, not of gait data.
 
 Under a cyclic end (a mirrored or periodic step) the last point's rows are the first point's
 image and are left out (``cyclic_end``): repeated rows are linearly dependent when active.
@@ -80,9 +78,11 @@ def clearance_function(model: pin.Model, clearances: Sequence[Clearance]) -> ca.
             frame_id(model, frame)  # a missing frame raises ModelError naming it
     q = ca.SX.sym("q", model.nq)
     points = frame_positions(model, [c.point for c in clearances])(q)
+    placements = {name: frame_placement(model, name)(q)
+                  for name in dict.fromkeys(c.segment for c in clearances)}
     rows = []
     for k, c in enumerate(clearances):
-        x_s, R_s = frame_placement(model, c.segment)(q)
+        x_s, R_s = placements[c.segment]
         r = ca.mtimes(R_s.T, points[:, k] - x_s)
         rows.append((r[0] / c.half_depth) ** 2 + (r[1] / c.half_width) ** 2)
     return ca.Function("body_clearance", [q], [ca.vertcat(*rows)], ["q"], ["c"])
