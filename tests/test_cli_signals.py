@@ -36,9 +36,12 @@ def test_signal_mid_solve_keeps_the_last_iterate(long_walk, tmp_path, signum):
     out = tmp_path / "D"
     out.mkdir()
     (out / "summary.json").write_text('{"converged": true}')  # an earlier run's result
+    # (a runner started in the background without job control ignores SIGINT, and the child
+    # would inherit that: predyn keeps an ignored signal ignored; the test wants it heard)
     proc = subprocess.Popen([sys.executable, "-m", "predyn", "predict", str(long_walk), "--out",
                              str(out), "--no-html"], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signum, signal.SIG_DFL))
     try:
         for line in proc.stdout:
             fields = line.split()
