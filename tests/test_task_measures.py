@@ -206,3 +206,21 @@ def test_passive_moment_square_counts_the_stretched_joint_not_its_damping():
     assert float(measure.expression(Traj)) < 1e-4 * (tau / 250.0) ** 2
     with pytest.raises(ValueError, match="torque limits"):
         PassiveMomentSquare(model, [250.0])
+
+
+def test_power_square_integral_of_a_known_motion(pendulum):
+    """q = A sin(w t) under a constant torque c: the power is c A w cos(w t), so
+    J = (c A w / P_ref)^2 (T/2 + sin(2wT)/(4w)); at rest or without torque it is 0."""
+    from predyn.task.measures.power_square import REFERENCE_POWER, PowerSquare
+
+    A, w, T, c = 0.5, 6.0, 0.6, 5.0  # (within the pendulum's torque limit)
+    motion = lambda t: (A * np.sin(w * t), A * w * np.cos(w * t),  # noqa: E731
+                        -A * w**2 * np.sin(w * t))
+    torque = lambda t: np.full(t.size, c)  # noqa: E731
+    J = _measure_value(pendulum, PowerSquare(), torque, T, 60, motion)
+    exact = (c * A * w / REFERENCE_POWER) ** 2 * (T / 2 + np.sin(2 * w * T) / (4 * w))
+    assert J == pytest.approx(exact, rel=1e-5)
+    assert _measure_value(pendulum, PowerSquare(), None, T, 60, motion) == 0.0
+    assert _measure_value(pendulum, PowerSquare(), torque, T, 60) == 0.0
+    with pytest.raises(ValueError, match="> 0"):
+        PowerSquare(reference=0.0)

@@ -12,6 +12,7 @@ from predyn.task.measures.constant import Constant
 from predyn.task.measures.excitation_square import ExcitationSquare
 from predyn.task.measures.min_max import MinMax
 from predyn.task.measures.minimum_time import MinimumTime
+from predyn.task.measures.power_square import PowerSquare
 from predyn.task.measures.torque_square import TorqueSquare
 
 #: Config kind -> measure (each class's ``Config.kind`` is its key).
@@ -22,7 +23,9 @@ MEASURES: dict[str, type[PerformanceMeasure]] = {
     "constant": Constant,
     "excitation-square": ExcitationSquare,
     "acceleration-square": AccelerationSquare,
+    "power-square": PowerSquare,
 }
 
 __all__ = ["MEASURES", "AccelerationSquare", "Constant", "ExcitationSquare", "MeasureConfig",
-           "MinMax", "MinimumTime", "PerformanceMeasure", "TorqueSquare", "WeightedSum"]
+           "MinMax", "MinimumTime", "PerformanceMeasure", "PowerSquare", "TorqueSquare",
+           "WeightedSum"]

@@ -76,6 +76,7 @@ from predyn.task.contact import (
 from predyn.task.loads import PointLoad, add_loads
 from predyn.task.measures.acceleration_square import AccelerationSquare
 from predyn.task.measures.passive_moment_square import PassiveMomentSquare
+from predyn.task.measures.power_square import PowerSquare
 from predyn.task.passive import PassiveMoments
 from predyn.task.symmetry import MirrorSymmetry, Periodicity
 from predyn.tasks.walk import library as gait_library
@@ -305,6 +306,8 @@ def build(cfg: WalkConfig, out: Path | None = None,
                       PassiveMomentSquare(passive.model, skeleton.effort_limits)))
     if mc.acceleration_weight > 0:
         terms.append((mc.acceleration_weight, AccelerationSquare()))
+    if mc.power_weight > 0:
+        terms.append((mc.power_weight, PowerSquare(actuated)))
     measure = (effort if len(terms) == 1
                else WeightedSum(terms, normalize_terms=not effort.normalize))
     problem = Problem(skeleton, Horizon.fixed(2 * step_time if stride else step_time),

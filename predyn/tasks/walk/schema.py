@@ -147,6 +147,9 @@ class WalkMeasureConfig(Strict):
     passive_weight: Weight = 0.0
     #: weight of the joint accelerations' cost next to the effort (see AccelerationSquare)
     acceleration_weight: Weight = 0.0
+    #: weight of the actuators' squared mechanical power next to the effort (see
+    #: PowerSquare; 0: off, as in every shipped config: docs/walking.md, Results)
+    power_weight: Weight = 0.0
 
 
 class WalkTranscriptionConfig(TranscriptionConfigBase):
