@@ -60,6 +60,3 @@ class PowerSquare(PerformanceMeasure):
                              f"{len(rows)}")
         power = traj.tau * traj.v[rows, :] / self.reference
         return traj.integrate(ca.sum1(power ** 2))
-
-    def nominal(self, traj: SymbolicTrajectory) -> float:
-        return float(traj.final_time_guess)
