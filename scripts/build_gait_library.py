@@ -147,15 +147,14 @@ def polish(name: str, config: Path, dest: Path) -> dict[str, object]:
               f"{row['wall_s']:7.1f} s objective {step.objective:.4f}", flush=True)
         # (an entry without multipliers, a new one, takes its polish whatever it costs: a
         # walk from an entry without them stalls at the optimum, docs/walking.md, Speed)
-        rose = (step.objective > entry.objective * (1 + POLISH_RISE)
-                and (dest / MULTIPLIERS).is_file())
-        if rose:
-            row["kept"] = False
+        higher = step.objective > entry.objective * (1 + POLISH_RISE)
+        rose = higher and (dest / MULTIPLIERS).is_file()
+        if higher:
+            row["kept"] = not rose
             print(f"{name}: the polish rose from {entry.objective:.5f} to "
-                  f"{step.objective:.5f}; the entry is left as it was", flush=True)
-        elif step.objective > entry.objective * (1 + POLISH_RISE):
-            print(f"{name}: the polish rose from {entry.objective:.5f} to "
-                  f"{step.objective:.5f}; kept, as the entry had no multipliers", flush=True)
+                  f"{step.objective:.5f}; " + ("the entry is left as it was" if rose else
+                                               "kept, as the entry had no multipliers"),
+                  flush=True)
         if step.converged and step.multipliers is not None and not rose:
             # the polish's start gave its NLP's scales: kept beside, so that a walk started
             # from the entry builds the very NLP the multipliers belong to

@@ -209,10 +209,10 @@ def free_moment(folder: Path) -> dict[str, object]:
     return out
 
 
-#: segment groups of human55 for ``yaw-momentum``, by a part of their joints' names
-YAW_GROUPS = {"pelvis": ("pelvis",), "trunk": ("l5s1", "l3l4", "t12l1", "t6t7"),
-              "head": ("neck", "head"), "arms": ("clavicle", "shoulder", "elbow", "wrist"),
-              "legs": ("hip", "knee", "ankle", "subtalar", "toe")}
+#: ``yaw-momentum``'s segment groups: human55's DOF groups (HUMAN55_DOF_GROUPS) merged
+YAW_GROUPS = {"global": "pelvis", "spine": "trunk", "neck_head": "head",
+              "clavicle": "arms", "shoulder": "arms", "elbow": "arms", "wrist": "arms",
+              "hip": "legs", "knee": "legs", "ankle": "legs", "toe": "legs"}
 
 
 def yaw_momentum(folder: Path) -> dict[str, object]:
@@ -222,23 +222,22 @@ def yaw_momentum(folder: Path) -> dict[str, object]:
     spatial inertia and velocity of each body), c the centre of mass."""
     import pinocchio as pin
 
+    from predyn.skeleton.human55 import HUMAN55_DOF_GROUPS
+
     step = Solution.load(folder)
     model = pin.buildModelFromUrdf(step.model_path)
     data = model.createData()
-
-    def group(joint: str) -> str:
-        return next((g for g, keys in YAW_GROUPS.items() if any(k in joint for k in keys)),
-                    "other")
-
-    names = list(YAW_GROUPS) + ["other"]
+    group_of = {dof: YAW_GROUPS[part.removeprefix("left_").removeprefix("right_")]
+                for part, dofs in HUMAN55_DOF_GROUPS.items() for dof in dofs}
+    names = list(dict.fromkeys(YAW_GROUPS.values())) + ["other"]
+    rows = [names.index(group_of.get(model.names[i], "other")) for i in range(model.njoints)]
     L = np.zeros((len(names), step.t.size))
     for j in range(step.t.size):
         pin.forwardKinematics(model, data, step.q[:, j], step.v[:, j])
         c = pin.centerOfMass(model, data, step.q[:, j])
         for i in range(1, model.njoints):
             h = data.oMi[i].act(model.inertias[i] * data.v[i])
-            L[names.index(group(model.names[i])), j] += (h.angular[2]
-                                                         - np.cross(c, h.linear)[2])
+            L[rows[i], j] += h.angular[2] - np.cross(c, h.linear)[2]
     total = L.sum(axis=0)
     mvh = step.summary["subject"]["mass"] * step.summary["speed_m_s"] * \
         step.summary["subject"]["stature"]

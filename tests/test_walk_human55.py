@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from predyn.config import load_config
+from predyn.task.constraints.body_clearance import BodyClearance
 from predyn.tasks.walk import run as walk
 from tests.conftest import HUMAN55, WALK55_CONFIG, config_data, human55_walk_data, write_config
 
@@ -71,7 +72,7 @@ def test_the_arms_are_kept_outside_the_trunk(tmp_path: Path) -> None:
     g0 = np.asarray(ca.Function("g", [nlp.x], [nlp.g])(nlp.x0)).ravel()
     assert g0[rows].min() >= 1.0
     off = _prediction(tmp_path, nodes=4)
-    assert not any(type(c).__name__ == "BodyClearance" for c in off.problem.constraints)
+    assert not any(isinstance(c, BodyClearance) for c in off.problem.constraints)
     assert off.arm_check is not None and off.arm_check.points == pred.arm_check.points
 
 
@@ -81,7 +82,7 @@ def test_arm_clearance_on_a_model_without_arms_is_an_error(tmp_path: Path) -> No
 
     quiet = walk.build(load_config(write_config(tmp_path, sagittal_walk_data(4), "s.yaml")),
                        tmp_path / "s", log=None)  # by default: nothing to keep out
-    assert not any(type(c).__name__ == "BodyClearance" for c in quiet.problem.constraints)
+    assert not any(isinstance(c, BodyClearance) for c in quiet.problem.constraints)
     path = write_config(tmp_path, sagittal_walk_data(4, arm_clearance=True), "a.yaml")
     with pytest.raises(ConfigError) as err:
         walk.build(load_config(path), tmp_path / "a", log=None)

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import casadi as ca
@@ -131,9 +132,15 @@ class BodyClearance(Constraint):
             raise ValueError("BodyClearance needs at least one clearance")
         self.clearances = list(clearances)
         self.cyclic_end = bool(cyclic_end)
+        self.model = model
         #: the points, in the order of the rows
         self.points = point_rows(self.clearances)
-        self.function = point_clearance_function(model, self.clearances)
+
+    @cached_property
+    def function(self) -> ca.Function:
+        """The rows as a function of q (built on first use: a walk that only measures the
+        clearance needs it once, in its summary)."""
+        return point_clearance_function(self.model, self.clearances)
 
     def impose(self, traj: SymbolicTrajectory) -> None:
         M = traj.n_points - 1 if self.cyclic_end else traj.n_points
