@@ -11,6 +11,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # the passive moments only
     python scripts/walk_probes.py turn-cost [--out DIR]        # 55 DOF, what the pelvis turn
                                                                # saves, by joint group
+    python scripts/walk_probes.py mtp-spring-cost [--out DIR]  # 55 DOF, the passive cost
+                                                               # without the MTP spring
 
 - ``ankle-bound``: ``configs/walk_sagittal.yaml`` with the ankle's upper bound moved from +20
   to +35 deg (its holdable range widened after it is computed), once with the shipped
@@ -37,6 +39,11 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
   ``SOFT_STOP_MARGIN_DEG`` before the holdable range is computed, so that the passive limit
   moments (whose squares the measure costs) end those ranges instead of a bound, whose
   reaction torque costs nothing.
+- ``mtp-spring-cost``: ``configs/walk.yaml`` from the library with the passive-moment cost
+  of the limit torques and coupled leg moments only, not of the MTP's linear spring (25 N
+  m/rad, which stays in the equations of motion): PredSim's ``W.pass_torq`` counts the limit
+  torques alone, and the spring priced against the toe's 50 N m limit charges a normal
+  roll-off over the toes.
 
 Each prints its figures and ends with one JSON line.
 """
@@ -44,6 +51,7 @@ Each prints its figures and ends with one JSON line.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -58,6 +66,9 @@ from predyn.task.measures import passive_moment_square
 from predyn.tasks.walk import run as walk
 
 ROOT = Path(__file__).resolve().parents[1]
+#: the normative set and curves whose correlations the probes report
+PRIMARY = "schwartz2008_free"
+CURVES = ("hip_flexion", "knee_flexion", "ankle_dorsiflexion", "vgrf_bw")
 SPINE_ROTATIONS = tuple(f"{level}_rotation" for level in passive_module.SPINE_LEVELS)
 
 
@@ -67,14 +78,20 @@ def predict(config: Path, out: Path, keys: dict[str, object]) -> dict[str, objec
 
     cfg = config_from_data(apply_overrides(read_yaml(config), keys, str(config)), config)
     step = walk.run(cfg, out, log=None)
-    features = {f["name"]: f["value"] for f in compare_folder(out, figure=False)["features"]
-                if f["available"]}
+    result = compare_folder(out, figure=False)
+    features = {f["name"]: f["value"] for f in result["features"] if f["available"]}
     ranges = step.summary["joint_range_deg"]
     return {"converged": step.converged, "iterations": step.iterations,
             "objective": step.objective, "effort": step.summary.get("effort"),
             "ankle_max_deg": max(r[1] for n, r in ranges.items() if n.endswith("ankle_flexion")),
             "pelvic_rotation_range_deg": features.get("pelvic_rotation_range"),
-            "pelvic_tilt_range_deg": features.get("pelvic_tilt_range")}
+            "pelvic_tilt_range_deg": features.get("pelvic_tilt_range"),
+            "within_2sd": f"{result['summary']['features_within_2sd']}/"
+                          f"{result['summary']['features_judged']}",
+            "knee_swing_peak_deg": features.get("knee_swing_peak"),
+            "ankle_pushoff_min_deg": features.get("ankle_pushoff_plantarflexion"),
+            "toe_max_deg": features.get("toe_dorsiflexion_max"),
+            **{f"r_{k}": result["summary"]["curve_r"][PRIMARY].get(k) for k in CURVES}}
 
 
 def ankle_bound(out: Path) -> dict[str, object]:
@@ -125,6 +142,24 @@ def spine_rotation_cost(out: Path) -> dict[str, object]:
     cls.__init__ = without_spine_rotations
     try:
         return {"spine rotations without passive-moment cost": predict(
+            ROOT / "configs" / "walk.yaml", out, {})}
+    finally:
+        cls.__init__ = shipped
+
+
+def mtp_spring_cost(out: Path) -> dict[str, object]:
+    cls = passive_moment_square.PassiveMomentSquare
+    shipped = cls.__init__
+
+    def without_springs(self, model, limits):  # noqa: ANN001, ANN202
+        # the cost's own copy of the passive model, springs removed (the EOM keep theirs)
+        joints = [dataclasses.replace(j, stiffness=0.0) for j in model.joints]
+        shipped(self, passive_module.PassiveMomentModel(model.dof_names, joints, model.scale,
+                                                        model.legs), limits)
+
+    cls.__init__ = without_springs
+    try:
+        return {"passive cost without the MTP spring": predict(
             ROOT / "configs" / "walk.yaml", out, {})}
     finally:
         cls.__init__ = shipped
@@ -251,8 +286,8 @@ def yaw_momentum(folder: Path) -> dict[str, object]:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("probe", choices=("ankle-bound", "hip-rotation", "spine-rotation-cost",
-                                      "soft-leg-stops", "turn-cost", "free-moment",
-                                      "yaw-momentum"))
+                                      "soft-leg-stops", "turn-cost", "mtp-spring-cost",
+                                      "free-moment", "yaw-momentum"))
     ap.add_argument("folder", nargs="?", type=Path,
                     help="free-moment, yaw-momentum: a walk's result folder")
     ap.add_argument("--out", type=Path, default=Path("out/walk_probes"))
@@ -264,7 +299,8 @@ def main(argv: list[str] | None = None) -> int:
     else:
         run = {"ankle-bound": ankle_bound, "hip-rotation": hip_rotation,
                "spine-rotation-cost": spine_rotation_cost,
-               "soft-leg-stops": soft_leg_stops, "turn-cost": turn_cost}[args.probe]
+               "soft-leg-stops": soft_leg_stops, "turn-cost": turn_cost,
+               "mtp-spring-cost": mtp_spring_cost}[args.probe]
         result = run(args.out / args.probe)
     for label, figures in result.items():
         print(f"{label:45s} " + "  ".join(
