@@ -285,11 +285,15 @@ class PointContact(ForceElement):
                 anchor_guess[i, r] = g
                 # on a stair, the point stays on the tread it stands on in the guess
                 lo, hi = self.ground.tread(float(g[0]))
+                lower, upper = np.array([lo, -np.inf]), np.array([hi, np.inf])
+                g = np.clip(g, lower, upper)
+                # a coordinate the point cannot move along (sideways, on a planar model)
+                # enters no row: fixed, so that it is no direction of zero curvature, which
+                # makes the KKT matrix singular and IPOPT perturb its Hessian every iteration
+                still = ~self._moves[3 * i:3 * i + 2]
+                lower[still] = upper[still] = g[still]
                 anchor[i, r] = traj.add_variable(f"anchor_{self.points[i].frame}_{r}", 2,
-                                                 lower=np.array([lo, -np.inf]),
-                                                 upper=np.array([hi, np.inf]),
-                                                 guess=np.clip(g, [lo, -np.inf], [hi, np.inf]),
-                                                 scale=1.0)
+                                                 lower=lower, upper=upper, guess=g, scale=1.0)
 
         clearance = self.schedule.clearance_at([p.frame for p in self.points], M)
         stand, lift, clear = [], [], []
