@@ -666,9 +666,8 @@ COARSE_DIR = "coarse"
 
 #: IPOPT tolerance of the coarse mesh of a refinement (at most the config's): the fine mesh
 #: polishes it. Sagittal walk, 20 -> 50 intervals: at 1e-4 (IPOPT's own constraint
-#: tolerance) 40 + 18 iterations against 49 + 20 at the config's 1e-6, the same optimum;
-#: looser (1e-3, 1e-2, with the constraint and complementarity tolerances) costs the fine
-#: mesh more than it saves (docs/walking.md, Speed).
+#: tolerance) 35 + 17 iterations against 44 + 20 at the config's 1e-6, the same optimum
+#: (1e-3: the same 35 + 17; docs/walking.md, Speed).
 COARSE_TOLERANCE = 1e-4
 
 
@@ -693,8 +692,8 @@ def refine(cfg: WalkConfig, coarse: Solution, out: Path, log: TextIO | None,
     config with another start (a sagittal stage, the library) scales its direct solve from
     that start instead, and the two NLPs differ in their scaling. Measured on the sagittal
     walk at 50 intervals (docs/walking.md, Speed): from 20 intervals (solved to
-    :data:`COARSE_TOLERANCE`) 40 + 18 iterations, 4.3 s, the same optimum as the direct
-    solve (261 iterations, 23 s). A coarse solve
+    :data:`COARSE_TOLERANCE`) 35 + 17 iterations, 7 s wall on a 2-core AMD EPYC, the same
+    optimum as the direct solve (260 iterations, 38 s). A coarse solve
     that did not converge is not a start: the config's mesh is then solved from the config's
     own start.
     """
