@@ -105,3 +105,18 @@ def with_gravity(skeleton, gravity):  # noqa: ANN001, ANN201
     model.gravity = pin.Motion(np.asarray(gravity, dtype=float), np.zeros(3))
     return Skeleton(model=model, visual_model=skeleton.visual_model, path=skeleton.path,
                     root=skeleton.root)
+
+
+def unused_free_unknowns(nlp) -> list[int]:  # noqa: ANN001 - an NLP
+    """Indices of unknowns that are not fixed by their bounds and enter neither the objective
+    nor any constraint: directions of zero curvature, a singular KKT matrix."""
+    import casadi as ca
+    import numpy as np
+
+    jac = ca.jacobian(nlp.g, nlp.x).sparsity()
+    grad = ca.jacobian(nlp.f, nlp.x).sparsity()
+    used = np.zeros(nlp.x.shape[0], dtype=bool)
+    used[np.asarray(jac.get_col(), dtype=int)] = True
+    used[np.asarray(grad.get_col(), dtype=int)] = True
+    free = np.asarray(nlp.lbx) < np.asarray(nlp.ubx)
+    return np.flatnonzero(free & ~used).tolist()

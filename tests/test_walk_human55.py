@@ -16,7 +16,14 @@ import pytest
 from predyn.config import load_config
 from predyn.task.constraints.body_clearance import BodyClearance
 from predyn.tasks.walk import run as walk
-from tests.conftest import HUMAN55, WALK55_CONFIG, config_data, human55_walk_data, write_config
+from tests.conftest import (
+    HUMAN55,
+    WALK55_CONFIG,
+    config_data,
+    human55_walk_data,
+    unused_free_unknowns,
+    write_config,
+)
 
 pytestmark = pytest.mark.skipif(not HUMAN55.is_file(), reason="models/human55.urdf missing")
 
@@ -47,6 +54,8 @@ def test_nlp_is_well_posed(tmp_path: Path) -> None:
     A = np.asarray(J(x).full())[eq][:, free]
     sv = np.linalg.svd(A, compute_uv=False)
     assert sv[-1] > 1e-9 * sv[0]
+    # and no free unknown enters nothing (a singular KKT matrix at every iterate)
+    assert unused_free_unknowns(nlp) == []
     # the lateral force row, ~0 in the guess, is scaled by the body weight, not by 1 N
     ty = pred.skeleton.dof_names.index("pelvis_ty")
     weight = pred.skeleton.body_weight

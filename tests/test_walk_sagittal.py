@@ -14,7 +14,13 @@ from predyn.config import load_config
 from predyn.solution import Solution
 from predyn.tasks.walk import run as walk
 from predyn.tasks.walk import summary as walk_summary
-from tests.conftest import SAGITTAL, SMALL_WALK_SOLVER, sagittal_walk_data, write_config
+from tests.conftest import (
+    SAGITTAL,
+    SMALL_WALK_SOLVER,
+    sagittal_walk_data,
+    unused_free_unknowns,
+    write_config,
+)
 
 NODES = 12
 
@@ -314,31 +320,17 @@ def test_mesh_refinement_solves_the_fine_mesh_s_own_nlp(tmp_path: Path) -> None:
     assert refined.iterations < direct.iterations
 
 
-def _unused_free_unknowns(nlp) -> list[int]:  # noqa: ANN001 - an NLP
-    """Indices of unknowns that are not fixed by their bounds and enter neither the objective
-    nor any constraint: directions of zero curvature, a singular KKT matrix."""
-    import casadi as ca
-
-    jac = ca.jacobian(nlp.g, nlp.x).sparsity()
-    grad = ca.jacobian(nlp.f, nlp.x).sparsity()
-    used = np.zeros(nlp.x.shape[0], dtype=bool)
-    used[np.asarray(jac.get_col(), dtype=int)] = True
-    used[np.asarray(grad.get_col(), dtype=int)] = True
-    free = np.asarray(nlp.lbx) < np.asarray(nlp.ubx)
-    return np.flatnonzero(free & ~used).tolist()
-
-
 def test_every_free_unknown_enters_the_nlp(tmp_path: Path) -> None:
     """A point of the planar model cannot move sideways: its anchor's y is fixed, not left a
     free unknown that enters nothing (IPOPT then perturbed the Hessian in every iteration)."""
     cfg = load_config(_config(tmp_path))
     pred = walk.build(cfg, tmp_path / "out", log=None)
     nlp = pred.study.transcription.transcribe(pred.problem, walk.kinematic_guess(pred))
-    assert _unused_free_unknowns(nlp) == []
+    assert unused_free_unknowns(nlp) == []
     # the check can fail: with the fixed unknowns set free (the anchors' y among them, as
     # before), some of them enter nothing
     fixed = np.flatnonzero(np.asarray(nlp.lbx) == np.asarray(nlp.ubx))
     nlp.lbx, nlp.ubx = np.array(nlp.lbx, float), np.array(nlp.ubx, float)
     nlp.lbx[fixed], nlp.ubx[fixed] = -np.inf, np.inf
-    unused = _unused_free_unknowns(nlp)
+    unused = unused_free_unknowns(nlp)
     assert unused and set(unused) <= set(fixed.tolist())
