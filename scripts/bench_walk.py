@@ -48,7 +48,10 @@ iteration to iteration ("Dh"); ``stretched-multipliers=P`` multiplies the librar
 multipliers by (T_task / T_entry)^P; ``fine-multipliers`` solves a warm start without
 multipliers (the fine mesh of a refinement) twice from the same start, the second time with
 the first's own multipliers at its optimum: the best a transfer of the coarse mesh's
-multipliers could do (the last solve is the one reported).
+multipliers could do (the last solve is the one reported); ``free-anchors`` is the previous
+version's contact anchors: a coordinate a point cannot move along (sideways on a planar
+model) is a free unknown again, entering nothing (run the same configs with and without it
+for the ratio).
 
 Ratios against a reference of the same run: ``library`` / ``cold`` and ``+mult`` / ``-mult``
 (iterations and wall). Prints a table and, last, one JSON line with every figure.
@@ -168,7 +171,7 @@ def child(spec: dict) -> dict:
 
 
 #: ``--probe`` names (docs/walking.md, Speed: tried and not kept)
-PROBES = ("degenerate-hessian", "stretched-multipliers", "fine-multipliers")
+PROBES = ("degenerate-hessian", "stretched-multipliers", "fine-multipliers", "free-anchors")
 
 
 def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
@@ -178,7 +181,25 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
     if probe is None:
         return
     name, _, value = probe.partition("=")
-    if name == "degenerate-hessian":
+    if name == "free-anchors":
+        import numpy as np
+
+        from predyn.transcription import hermite_simpson
+
+        builder = hermite_simpson._Builder
+        plain_add = builder.add_variable
+
+        def add_variable(self, name, n, *, lower, upper, guess, scale=1.0):  # noqa: ANN001, ANN202
+            if name.startswith("anchor_"):
+                # the fixed coordinates are those a point cannot move along (an anchor's x
+                # is bounded by its tread, never fixed)
+                lower, upper = np.array(lower, float), np.array(upper, float)
+                still = lower == upper
+                lower[still], upper[still] = -np.inf, np.inf
+            return plain_add(self, name, n, lower=lower, upper=upper, guess=guess, scale=scale)
+
+        builder.add_variable = add_variable
+    elif name == "degenerate-hessian":
         import casadi as ca
         import numpy as np
 
@@ -317,9 +338,9 @@ def main(argv: list[str] | None = None) -> int:
                     "solution in <run>/out/step) here")
     ap.add_argument("--ipopt", action="append", default=[], metavar="NAME=VALUE",
                     help="a further IPOPT option for every run (solver.ipopt)")
-    ap.add_argument("--probe", help="a change that was tried and not kept, for every run: "
-                    "degenerate-hessian, stretched-multipliers=POWER, fine-multipliers "
-                    "(module docstring)")
+    ap.add_argument("--probe", help="a change that was tried and not kept, or the previous "
+                    "version, for every run: degenerate-hessian, stretched-multipliers=POWER, "
+                    "fine-multipliers, free-anchors (module docstring)")
     ap.add_argument("--no-log", action="store_true",
                     help="no IPOPT log (no factorization counts), to see what it costs")
     ap.add_argument("--child", help=argparse.SUPPRESS)
