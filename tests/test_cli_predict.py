@@ -38,6 +38,8 @@ def test_predict_case1_writes_outputs(tmp_path, capsys):
     (lambda t: t + "state_responses:\n  - {time: 0.9, q: reference}\n",
      "state_responses.0.time", "inside the horizon"),
     (lambda t: t + "bounds:\n  tau: {pivot: [5, -5]}\n", "bounds.tau", "lower <= upper"),
+    (lambda t: t + "bounds:\n  q: {elbow: [0, 1]}\n", "bounds.q.elbow",
+     "model has no joint 'elbow'"),
     (lambda t: t.replace("q: [0.0], v: [0.0]", "q: [0.0, 1.0], v: [0.0]"),
      "boundary_conditions.0.q", "expected 1 values"),
     (lambda t: t.replace(str(MODELS / "pendulum.urdf"), "/nonexistent/robot.urdf"), "model",

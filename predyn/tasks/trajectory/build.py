@@ -81,9 +81,17 @@ def build(cfg: TrajectoryConfig, log: TextIO | None = sys.stdout) -> Prediction:
         raise ConfigError(f"{exc.detail} ({model_path})", file=file, key="model") from None
     names = skeleton.dof_names
     nv = skeleton.nv
-    reference = reference_motion(cfg, skeleton, file)
     T = cfg.horizon.final_time
     actuated = np.arange(nv)
+    # the bounds' joint names before the reference's forward dynamics (1.1 s for the
+    # pendulum), which a config naming a joint the model lacks need not wait for
+    names_only = BuildContext(dof_names=names, file=file, final_time=T, actuated=actuated,
+                              skeleton=skeleton, known_state=None)
+    for kind, table in (("q", cfg.bounds.q), ("v", cfg.bounds.v), ("a", cfg.bounds.a),
+                        ("tau", cfg.bounds.tau)):
+        for joint in table:
+            names_only.joint_index(joint, f"bounds.{kind}.{joint}")
+    reference = reference_motion(cfg, skeleton, file)
     context = BuildContext(
         dof_names=names, file=file, final_time=T, actuated=actuated, skeleton=skeleton,
         known_state=None if reference is None else _state_of(reference))
