@@ -55,6 +55,7 @@ import dataclasses
 import json
 import sys
 from pathlib import Path
+from unittest.mock import patch
 
 import numpy as np
 
@@ -66,6 +67,8 @@ from predyn.task.measures import passive_moment_square
 from predyn.tasks.walk import run as walk
 
 ROOT = Path(__file__).resolve().parents[1]
+#: the README's walk, which most probes change
+WALK = ROOT / "configs" / "walk.yaml"
 #: the normative set and curves whose correlations the probes report
 PRIMARY = "schwartz2008_free"
 CURVES = ("hip_flexion", "knee_flexion", "ankle_dorsiflexion", "vgrf_bw")
@@ -109,24 +112,18 @@ def ankle_bound(out: Path) -> dict[str, object]:
                         ("without the two costs", {"measure.passive_weight": 0.0,
                                                    "measure.acceleration_weight": 0.0})):
         rows[f"{label}, bound +20"] = predict(config, out / f"{len(rows)}", keys)
-        passive_module.PassiveMomentModel.holdable_range = widened
-        try:
+        with patch.object(passive_module.PassiveMomentModel, "holdable_range", widened):
             rows[f"{label}, bound +35"] = predict(config, out / f"{len(rows)}", keys)
-        finally:
-            passive_module.PassiveMomentModel.holdable_range = holdable
     return rows
 
 
 def hip_rotation(out: Path) -> dict[str, object]:
     shipped = passive_module._HIP_ROTATION
-    passive_module._HIP_ROTATION = passive_module.PassiveJoint(
+    clinical = passive_module.PassiveJoint(
         "hip_rotation", shipped.k1, shipped.k2, shipped.k3, shipped.k4, np.radians(-18.9),
         np.radians(10.0), damping=shipped.damping, source="probe: clinical range of motion")
-    try:
-        return {"hip rotation stops at the clinical range": predict(
-            ROOT / "configs" / "walk.yaml", out, {})}
-    finally:
-        passive_module._HIP_ROTATION = shipped
+    with patch.object(passive_module, "_HIP_ROTATION", clinical):
+        return {"hip rotation stops at the clinical range": predict(WALK, out, {})}
 
 
 def spine_rotation_cost(out: Path) -> dict[str, object]:
@@ -139,12 +136,8 @@ def spine_rotation_cost(out: Path) -> dict[str, object]:
             if name in SPINE_ROTATIONS:
                 self.weights[i] = 0.0
 
-    cls.__init__ = without_spine_rotations
-    try:
-        return {"spine rotations without passive-moment cost": predict(
-            ROOT / "configs" / "walk.yaml", out, {})}
-    finally:
-        cls.__init__ = shipped
+    with patch.object(cls, "__init__", without_spine_rotations):
+        return {"spine rotations without passive-moment cost": predict(WALK, out, {})}
 
 
 def mtp_spring_cost(out: Path) -> dict[str, object]:
@@ -157,12 +150,8 @@ def mtp_spring_cost(out: Path) -> dict[str, object]:
         shipped(self, passive_module.PassiveMomentModel(model.dof_names, joints, model.scale,
                                                         model.legs), limits)
 
-    cls.__init__ = without_springs
-    try:
-        return {"passive cost without the MTP spring": predict(
-            ROOT / "configs" / "walk.yaml", out, {})}
-    finally:
-        cls.__init__ = shipped
+    with patch.object(cls, "__init__", without_springs):
+        return {"passive cost without the MTP spring": predict(WALK, out, {})}
 
 
 #: how far (deg) soft-leg-stops moves the leg DOF's hard bounds out (then clipped to where the
@@ -183,18 +172,14 @@ def soft_leg_stops(out: Path) -> dict[str, object]:
                 lo[i], hi[i] = lo[i] - margin, hi[i] + margin
         return holdable(self, lo, hi, limits, samples)
 
-    passive_module.PassiveMomentModel.holdable_range = soft
-    try:
-        return {"leg ranges ended by the passive moments": predict(
-            ROOT / "configs" / "walk.yaml", out, {})}
-    finally:
-        passive_module.PassiveMomentModel.holdable_range = holdable
+    with patch.object(passive_module.PassiveMomentModel, "holdable_range", soft):
+        return {"leg ranges ended by the passive moments": predict(WALK, out, {})}
 
 
 def turn_cost(out: Path) -> dict[str, object]:
     from predyn.skeleton.human55 import HUMAN55_DOF_GROUPS
 
-    config = ROOT / "configs" / "walk.yaml"
+    config = WALK
     rows: dict[str, dict[str, object]] = {}
     efforts = {}
     for label, keys in (("shipped", {}),

@@ -4,7 +4,7 @@ the registries of ``predyn.task``, bounds, transcription and solver."""
 from __future__ import annotations
 
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
@@ -83,18 +83,20 @@ def build(cfg: TrajectoryConfig, log: TextIO | None = sys.stdout) -> Prediction:
     nv = skeleton.nv
     T = cfg.horizon.final_time
     actuated = np.arange(nv)
-    # the bounds' joint names before the reference's forward dynamics (1.1 s for the
+    context = BuildContext(dof_names=names, file=file, final_time=T, actuated=actuated,
+                           skeleton=skeleton)
+    # the bounds (joint names only) before the reference's forward dynamics (1.1 s for the
     # pendulum), which a config naming a joint the model lacks need not wait for
-    names_only = BuildContext(dof_names=names, file=file, final_time=T, actuated=actuated,
-                              skeleton=skeleton, known_state=None)
+    bounds = Bounds.from_skeleton(skeleton, actuated)
     for kind, table in (("q", cfg.bounds.q), ("v", cfg.bounds.v), ("a", cfg.bounds.a),
                         ("tau", cfg.bounds.tau)):
-        for joint in table:
-            names_only.joint_index(joint, f"bounds.{kind}.{joint}")
+        for joint, (lo, hi) in table.items():
+            i = context.joint_index(joint, f"bounds.{kind}.{joint}")
+            getattr(bounds, f"{kind}_lower")[i] = lo
+            getattr(bounds, f"{kind}_upper")[i] = hi
     reference = reference_motion(cfg, skeleton, file)
-    context = BuildContext(
-        dof_names=names, file=file, final_time=T, actuated=actuated, skeleton=skeleton,
-        known_state=None if reference is None else _state_of(reference))
+    if reference is not None:
+        context = replace(context, known_state=_state_of(reference))
 
     constraints = [CONSTRAINTS[c.kind].from_config(c, context.at(f"{section}.{i}"))
                    for section in CONSTRAINT_SECTIONS
@@ -106,14 +108,6 @@ def build(cfg: TrajectoryConfig, log: TextIO | None = sys.stdout) -> Prediction:
         horizon = Horizon.free(cfg.horizon.lower or 1e-3 * T, cfg.horizon.upper or T, T)
     else:
         horizon = Horizon.fixed(T)
-
-    bounds = Bounds.from_skeleton(skeleton, actuated)
-    for kind, table in (("q", cfg.bounds.q), ("v", cfg.bounds.v), ("a", cfg.bounds.a),
-                        ("tau", cfg.bounds.tau)):
-        for joint, (lo, hi) in table.items():
-            i = context.joint_index(joint, f"bounds.{kind}.{joint}")
-            getattr(bounds, f"{kind}_lower")[i] = lo
-            getattr(bounds, f"{kind}_upper")[i] = hi
 
     measure = build_measure(cfg.measures(), context, indexed=isinstance(cfg.measure, list))
     if measure.needs_free_time and not horizon.is_free:
