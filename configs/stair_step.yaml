@@ -25,8 +25,10 @@ measure: {kind: effort, passive_weight: 3.0, acceleration_weight: 0.01}
 # Physiology (docs/walking.md, "Physiology"): passive joint moments in the equations of
 # motion (Riener & Edrich legs, Anderson & Pandy limit torques, PredSim damping), first-order
 # torque actuators whose excitations the effort counts (t_a = 35 ms), and legs that cannot
-# cross. None of it comes from gait data.
-passive_moments: {scale: 1.0, legs: riener-edrich}
+# cross. None of it comes from gait data. The toe joint keeps the spring its library entry
+# was solved with (Falisse et al. 2022, 25 N m/rad; the walks have D'Hondt et al. 2024's:
+# docs/walking.md, Physiology).
+passive_moments: {scale: 1.0, legs: riener-edrich, mtp: falisse2022}
 actuators: {time_constant: 0.035}
 # 24 intervals (25 ms each): at 12 the swing toe passed through the nosing's corner between
 # collocation points (5 mm deep); at 24 it clears it (docs/tasks.md).

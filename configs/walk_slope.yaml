@@ -26,8 +26,9 @@ measure: {kind: effort, passive_weight: 3.0, acceleration_weight: 0.01}
 # Physiology (docs/walking.md, "Physiology"): passive joint moments in the equations of
 # motion (Riener & Edrich legs, Anderson & Pandy limit torques, PredSim damping), first-order
 # torque actuators whose excitations the effort counts (t_a = 35 ms), and legs that cannot
-# cross. None of it comes from gait data.
-passive_moments: {scale: 1.0, legs: riener-edrich}
+# cross. None of it comes from gait data. The toe joint's own spring (D'Hondt et al. 2024):
+# the 25 N m/rad that lumps the plantar fascia in holds the toes down at lift-off.
+passive_moments: {scale: 1.0, legs: riener-edrich, mtp: dhondt2024}
 actuators: {time_constant: 0.035}
 # 12 intervals (44 ms each): the 55-DOF cost per iteration grows with the mesh (docs/walking.md).
 # torque_scale_floor: an unloaded torque (a hanging arm) is scaled by at least 10 % of its limit.

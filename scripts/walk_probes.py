@@ -13,6 +13,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # saves, by joint group
     python scripts/walk_probes.py mtp-spring-cost [--out DIR]  # 55 DOF, the passive cost
                                                                # without the MTP spring
+    python scripts/walk_probes.py mtp-stiffness [--out DIR]    # sagittal model with toes,
+                                                               # the MTP spring's sources
 
 - ``ankle-bound``: ``configs/walk_sagittal.yaml`` with the ankle's upper bound moved from +20
   to +35 deg (its holdable range widened after it is computed), once with the shipped
@@ -43,7 +45,13 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
   of the limit torques and coupled leg moments only, not of the MTP's linear spring (25 N
   m/rad, which stays in the equations of motion): PredSim's ``W.pass_torq`` counts the limit
   torques alone, and the spring priced against the toe's 50 N m limit charges a normal
-  roll-off over the toes.
+  roll-off over the toes. With ``passive_moments.mtp: falisse2022`` (the spring it was
+  measured with; the shipped walk has ``dhondt2024`` since).
+- ``mtp-stiffness``: ``configs/walk_sagittal.yaml`` on the sagittal model with toe joints
+  (``build_sagittal(toes=True)``, written into the probe's folder; the toe points loaded
+  with the metatarsals), once per MTP spring of ``MTP_SPRINGS``, and once with the toe
+  points left out (the toes carry nothing, as on the rigid-foot model): a model that solves
+  in seconds and has the 55-DOF walk's missing push-off.
 
 Each prints its figures and ends with one JSON line.
 """
@@ -151,7 +159,31 @@ def mtp_spring_cost(out: Path) -> dict[str, object]:
                                                         model.legs), limits)
 
     with patch.object(cls, "__init__", without_springs):
-        return {"passive cost without the MTP spring": predict(WALK, out, {})}
+        return {"passive cost without the MTP spring":
+                predict(WALK, out, {"passive_moments.mtp": "falisse2022"})}
+
+
+def mtp_stiffness(out: Path) -> dict[str, object]:
+    from predyn.skeleton.human55 import build_sagittal
+
+    out.mkdir(parents=True, exist_ok=True)
+    model = out / "sagittal_toes.urdf"
+    model.write_text(build_sagittal(toes=True))
+    data = read_yaml(ROOT / "configs" / "walk_sagittal.yaml")
+    # the generated model is at the default subject; a hand-placed file cannot be rescaled
+    data.pop("subject", None)
+    data["model"] = str(model)
+    config = out / "walk_sagittal_toes.yaml"
+    config.write_text(json.dumps(data))  # JSON is YAML
+    rows = {}
+    for mtp in passive_module.MTP_SPRINGS:
+        k, d = passive_module.MTP_SPRINGS[mtp]
+        rows[f"toes loaded, MTP {mtp} ({k:g} N m/rad, {d:g} N m s/rad)"] = predict(
+            config, out / mtp, {"passive_moments.mtp": mtp,
+                                "contact.forefoot_points": ["met1", "met5", "toe"]})
+    rows["toes unloaded (forefoot points met1, met5)"] = predict(
+        config, out / "unloaded", {"contact.forefoot_points": ["met1", "met5"]})
+    return rows
 
 
 #: how far (deg) soft-leg-stops moves the leg DOF's hard bounds out (then clipped to where the
@@ -272,7 +304,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("probe", choices=("ankle-bound", "hip-rotation", "spine-rotation-cost",
                                       "soft-leg-stops", "turn-cost", "mtp-spring-cost",
-                                      "free-moment", "yaw-momentum"))
+                                      "mtp-stiffness", "free-moment", "yaw-momentum"))
     ap.add_argument("folder", nargs="?", type=Path,
                     help="free-moment, yaw-momentum: a walk's result folder")
     ap.add_argument("--out", type=Path, default=Path("out/walk_probes"))
@@ -285,7 +317,8 @@ def main(argv: list[str] | None = None) -> int:
         run = {"ankle-bound": ankle_bound, "hip-rotation": hip_rotation,
                "spine-rotation-cost": spine_rotation_cost,
                "soft-leg-stops": soft_leg_stops, "turn-cost": turn_cost,
-               "mtp-spring-cost": mtp_spring_cost}[args.probe]
+               "mtp-spring-cost": mtp_spring_cost,
+               "mtp-stiffness": mtp_stiffness}[args.probe]
         result = run(args.out / args.probe)
     for label, figures in result.items():
         print(f"{label:45s} " + "  ".join(

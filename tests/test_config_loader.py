@@ -178,6 +178,8 @@ def test_values_the_schema_refuses(tmp_path, old, new, key, expected):
      "measure.passive_weight", "passive_moments.scale > 0"),
     ("transcription: {nodes: 20}", "transcription: {nodes: 20, first_nodes: 20}",
      "transcription.first_nodes", "fewer intervals than nodes (20)"),
+    ("legs: riener-edrich}", "legs: riener-edrich, mtp: stiff}", "passive_moments.mtp",
+     "'dhondt2024' or 'falisse2022'"),
 ])
 def test_walk_values_the_schema_refuses(tmp_path, old, new, key, expected):
     text = (CONFIGS / "walk_sagittal.yaml").read_text()

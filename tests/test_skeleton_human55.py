@@ -321,10 +321,10 @@ def test_bad_subject_raises_input_error_naming_the_parameter(stature, mass, key)
 
 # --- sagittal model -------------------------------------------------------------------------
 
-@pytest.mark.parametrize("arms", [False, True])
-def test_sagittal_model_matches_human55(tmp_path, h55, arms):
-    model = _load(tmp_path, build_sagittal(arms=arms), "sag.urdf")
-    assert model.nq == model.nv == (12 if arms else 10)
+@pytest.mark.parametrize("arms, toes", [(False, False), (True, False), (False, True)])
+def test_sagittal_model_matches_human55(tmp_path, h55, arms, toes):
+    model = _load(tmp_path, build_sagittal(arms=arms, toes=toes), "sag.urdf")
+    assert model.nq == model.nv == 10 + 2 * arms + 2 * toes
     names = list(model.names)[1:]
     assert names[:4] == ["pelvis_tx", "pelvis_tz", "pelvis_tilt", "l5s1_flexion"]
     assert set(names) <= set(h55.names)
@@ -355,10 +355,16 @@ def test_sagittal_model_matches_human55(tmp_path, h55, arms):
     np.testing.assert_allclose(data.Ig.inertia, d55.Ig.inertia, rtol=1e-9, atol=1e-9)
     # the legs are planar in the sagittal plane, mirror images of each other
     for side in ("left", "right"):
-        assert model.existFrame(f"{side}_foot")
+        assert model.existFrame(f"{side}_foot") != toes
+        assert model.existFrame(f"{side}_toe_flexion") == toes
     jl, jr = model.getJointId("left_ankle_flexion"), model.getJointId("right_ankle_flexion")
     np.testing.assert_array_equal(model.inertias[jr].inertia,
                                   S @ model.inertias[jl].inertia @ S)
+    if toes:  # human55's own rear foot and forefoot, the same toe joint
+        for joint in ("left_ankle_flexion", "left_toe_flexion"):
+            child, child55 = model.inertias[model.getJointId(joint)], h55.inertias[
+                h55.getJointId("left_subtalar" if "ankle" in joint else joint)]
+            assert child.mass == pytest.approx(child55.mass, rel=1e-12)
 
 
 def test_skeleton_physical_facts_come_from_the_model():

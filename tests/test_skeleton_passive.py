@@ -42,9 +42,32 @@ def test_limit_torques_restore_at_both_range_ends() -> None:
     assert ankle.moment(35 * DEG, 0.0) < -10.0
     # toe: a near-hard stop at plantarflexion, the MTP spring pulling back from dorsiflexion
     assert toe.moment(-5 * DEG, 0.0) > 50.0
-    assert toe.moment(60 * DEG, 0.0) < -25 * 60 * DEG + 1e-9
+    assert -2.0 < toe.moment(60 * DEG, 0.0) < -1 * 60 * DEG + 1e-9
     # damping opposes the motion
     assert hip.moment(0.3, 2.0) - hip.moment(0.3, 0.0) == pytest.approx(-0.1 * 2.0)
+
+
+def test_the_mtp_spring_is_chosen_by_its_source() -> None:
+    """D'Hondt et al. 2024 (the joint's own spring, 1 N m/rad, PredSim's damping) by default;
+    Falisse et al. 2022's 25 N m/rad and 2 N m s/rad on request; the limit torque is the
+    same; anything else is an error that names the choices."""
+    names = ["left_toe_flexion", "left_knee_flexion"]
+    own = {j.dof: j for j in human55_passive_joints(names)}["left_toe_flexion"]
+    lumped = {j.dof: j for j in human55_passive_joints(names, mtp="falisse2022")}[
+        "left_toe_flexion"]
+    assert (own.stiffness, own.damping) == (1.0, 0.1)
+    assert (lumped.stiffness, lumped.damping) == (25.0, 2.0)
+    # at 45 deg of dorsiflexion (a toe-off) the lumped spring holds the toes down with
+    # 19.6 N m, the joint's own with 0.8 N m; both moving at 5 rad/s add -10 and -0.5 N m
+    q = 45 * DEG
+    assert lumped.moment(q, 0.0) - own.moment(q, 0.0) == pytest.approx(-24.0 * q, rel=1e-12)
+    assert lumped.moment(q, 5.0) - lumped.moment(q, 0.0) == pytest.approx(-10.0)
+    assert own.moment(q, 5.0) - own.moment(q, 0.0) == pytest.approx(-0.5)
+    assert "D'Hondt" in own.source and "Falisse" in lumped.source
+    knee = [j for j in human55_passive_joints(names, mtp="falisse2022") if "knee" in j.dof]
+    assert knee == [j for j in human55_passive_joints(names) if "knee" in j.dof]
+    with pytest.raises(ValueError, match="dhondt2024"):
+        human55_passive_joints(names, mtp="stiff")
 
 
 def test_mirror_rule_gives_the_published_flexion_positive_knee() -> None:

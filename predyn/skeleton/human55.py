@@ -747,8 +747,9 @@ def build_human55(stature: float = DEFAULT_STATURE, mass: float = DEFAULT_MASS) 
 
 
 def build_sagittal(stature: float = DEFAULT_STATURE, mass: float = DEFAULT_MASS,
-                   arms: bool = False) -> str:
-    """URDF text of the planar (sagittal) reduction of human55: 10 DOF, or 12 with ``arms``.
+                   arms: bool = False, toes: bool = False) -> str:
+    """URDF text of the planar (sagittal) reduction of human55: 10 DOF, + 2 with ``arms``,
+    + 2 with ``toes``.
 
     DOF: ``pelvis_tx``, ``pelvis_tz``, ``pelvis_tilt`` (unactuated), ``l5s1_flexion``, and per
     side ``hip_flexion``, ``knee_flexion``, ``ankle_flexion`` (+ ``shoulder_flexion``), with
@@ -757,7 +758,9 @@ def build_sagittal(stature: float = DEFAULT_STATURE, mass: float = DEFAULT_MASS,
     human55's, lumped rigidly in the standing pose (mass, CoM and full inertia combined
     exactly): ``pelvis``; ``torso`` = lumbar1..thorax, clavicles, neck, head (and the arms when
     ``arms`` is False); ``left_arm`` = upper arm + forearm + hand (elbow straight); ``left_thigh``,
-    ``left_shank``; ``left_foot`` = rear foot + forefoot (toe joint locked). The legs keep their
+    ``left_shank``; ``left_foot`` = rear foot + forefoot (toe joint locked), or with ``toes``
+    human55's ``left_rearfoot`` and ``left_forefoot`` joined by its ``left_toe_flexion`` (a
+    planar model whose feet roll over the toes as the 55-DOF feet do). The legs keep their
     3-D hip width, so left and right are distinct bodies, but every axis is +-y and the motion is
     planar. Contact frames as in human55 (same names and positions at q = 0).
     """
@@ -804,16 +807,24 @@ def build_sagittal(stature: float = DEFAULT_STATURE, mass: float = DEFAULT_MASS,
         el += left + [e.mirrored() for e in left]
     thigh, el_thigh = lump("left_thigh", ["left_thigh"], seg["left_thigh"].origin)
     shank, el_shank = lump("left_shank", ["left_shank"], seg["left_shank"].origin)
-    foot, el_foot = lump("left_foot", ["left_rearfoot", "left_forefoot"],
-                         seg["left_rearfoot"].origin)
     leg = (_chain("pelvis", pelvis.origin, "left_thigh", thigh.origin,
                   [table["left_hip_flexion"]]) + el_thigh
            + _chain("left_thigh", thigh.origin, "left_shank", shank.origin,
-                    [table["left_knee_flexion"]]) + el_shank
-           + _chain("left_shank", shank.origin, "left_foot", foot.origin,
-                    [table["left_ankle_flexion"]]) + el_foot)
+                    [table["left_knee_flexion"]]) + el_shank)
+    if toes:
+        rear, el_rear = lump("left_rearfoot", ["left_rearfoot"], seg["left_rearfoot"].origin)
+        fore, el_fore = lump("left_forefoot", ["left_forefoot"], seg["left_forefoot"].origin)
+        leg += (_chain("left_shank", shank.origin, "left_rearfoot", rear.origin,
+                       [table["left_ankle_flexion"]]) + el_rear
+                + _chain("left_rearfoot", rear.origin, "left_forefoot", fore.origin,
+                         [table["left_toe_flexion"]]) + el_fore)
+    else:
+        foot, el_foot = lump("left_foot", ["left_rearfoot", "left_forefoot"],
+                             seg["left_rearfoot"].origin)
+        leg += _chain("left_shank", shank.origin, "left_foot", foot.origin,
+                      [table["left_ankle_flexion"]]) + el_foot
     el += leg + [e.mirrored() for e in leg]
-    ndof = 12 if arms else 10
+    ndof = 10 + 2 * arms + 2 * toes
     extra = ("Sagittal reduction of human55: segments lumped rigidly in the standing pose; "
              "legs keep the hip width.")
     return urdf_text("sagittal_arms" if arms else "sagittal", MATERIALS, el,

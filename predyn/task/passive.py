@@ -40,6 +40,8 @@ class PassiveMoments(ForceElement):
         kind: Literal["passive-moments"]
         #: factor on every published coefficient (1: as published; 0: no passive moments)
         scale: Annotated[Real, Field(ge=0.0, le=10.0)] = 1.0
+        #: the toe joint's spring and damper (``predyn.skeleton.passive.MTP_SPRINGS``)
+        mtp: Literal["dhondt2024", "falisse2022"] = "dhondt2024"
 
     def __init__(self, model: PassiveMomentModel):
         self.model = model
@@ -47,7 +49,8 @@ class PassiveMoments(ForceElement):
     @classmethod
     def from_config(cls, cfg: Config, context: BuildContext) -> PassiveMoments:
         return cls(PassiveMomentModel(context.dof_names,
-                                      human55_passive_joints(context.actuated_names),
+                                      human55_passive_joints(context.actuated_names,
+                                                             mtp=cfg.mtp),
                                       scale=cfg.scale))
 
     @property

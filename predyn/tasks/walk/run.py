@@ -288,7 +288,8 @@ def build(cfg: WalkConfig, out: Path | None = None,
                 else [])
         coupled = {d for leg in legs for d in (leg.hip, leg.knee, leg.ankle)}
         passive = PassiveMoments(PassiveMomentModel(
-            names, human55_passive_joints(act_names, exclude=coupled),
+            names, human55_passive_joints(act_names, exclude=coupled,
+                                          mtp=cfg.passive_moments.mtp),
             scale=cfg.passive_moments.scale, legs=legs))
         bounds.q_lower, bounds.q_upper = passive.model.holdable_range(
             bounds.q_lower, bounds.q_upper, skeleton.effort_limits)
