@@ -169,7 +169,7 @@ def test_shipped_config_converges(tmp_path: Path) -> None:
     assert f["shoulder_abduction_max"] <= 25.0 and f["elbow_flexion_max"] <= 60.0
     assert f["shoulder_flexion_arc"] >= 10.0 and f["arm_leg_antiphase_r"] < 0.0
     assert 0.05 <= f["step_width"] <= 0.16
-    # two GRF peaks and a third, small maximum at 5 % of the cycle (docs/walking.md)
+    # two GRF peaks and a third, small maximum at 6 % of the cycle (docs/walking.md)
     assert f["vgrf_local_maxima"] <= 3
     assert 1.0 <= f["vgrf_first_peak"] <= 1.3 and 1.0 <= f["vgrf_second_peak"] <= 1.3
     assert 0.6 <= f["vgrf_valley"] <= 0.9
