@@ -45,8 +45,9 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
   of the limit torques and coupled leg moments only, not of the MTP's linear spring (25 N
   m/rad, which stays in the equations of motion): PredSim's ``W.pass_torq`` counts the limit
   torques alone, and the spring priced against the toe's 50 N m limit charges a normal
-  roll-off over the toes. With ``passive_moments.mtp: falisse2022`` (the spring it was
-  measured with; the shipped walk has ``dhondt2024`` since).
+  roll-off over the toes. It runs with ``passive_moments.mtp: falisse2022``, the spring it
+  was measured with (the shipped walk has ``dhondt2024`` since, and its library entry: the
+  start is no longer the one the docs' figures came from).
 - ``mtp-stiffness``: ``configs/walk_sagittal.yaml`` on the sagittal model with toe joints
   (``build_sagittal(toes=True)``, written into the probe's folder; the toe points loaded
   with the metatarsals), once per MTP spring of ``MTP_SPRINGS``, and once with the toe
