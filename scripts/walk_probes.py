@@ -50,9 +50,11 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
   start is no longer the one the docs' figures came from).
 - ``mtp-stiffness``: ``configs/walk_sagittal.yaml`` on the sagittal model with toe joints
   (``build_sagittal(toes=True)``, written into the probe's folder; the toe points loaded
-  with the metatarsals), once per MTP spring of ``MTP_SPRINGS``, and once with the toe
-  points left out (the toes carry nothing, as on the rigid-foot model): a model that solves
-  in seconds and has the 55-DOF walk's missing push-off.
+  with the metatarsals), once per MTP element of ``MTP_JOINTS``, once with the toe points
+  left out (the toes carry nothing, as on the rigid-foot model), then the doses
+  ``MTP_DOSES``, the lumped spring out of the cost only, and the toe actuator priced x100
+  (a nearly passive MTP): a model that solves in seconds and has the 55-DOF walk's missing
+  push-off.
 
 Each prints its figures and ends with one JSON line.
 """
@@ -135,33 +137,47 @@ def hip_rotation(out: Path) -> dict[str, object]:
         return {"hip rotation stops at the clinical range": predict(WALK, out, {})}
 
 
-def spine_rotation_cost(out: Path) -> dict[str, object]:
+def _passive_cost(adjust):  # noqa: ANN001, ANN202
+    """A patch of the passive-moment cost: ``adjust(model)`` gives the passive model it is
+    built from and a factor on its per-DOF weights (or None); the equations of motion keep
+    theirs."""
     cls = passive_moment_square.PassiveMomentSquare
     shipped = cls.__init__
 
-    def without_spine_rotations(self, model, limits):  # noqa: ANN001, ANN202
+    def adjusted(self, model, limits):  # noqa: ANN001, ANN202
+        model, weights = adjust(model)
         shipped(self, model, limits)
-        for i, name in enumerate(model.dof_names):
-            if name in SPINE_ROTATIONS:
-                self.weights[i] = 0.0
+        if weights is not None:
+            self.weights = self.weights * weights
 
-    with patch.object(cls, "__init__", without_spine_rotations):
+    return patch.object(cls, "__init__", adjusted)
+
+
+def _without_spine_rotations(model):  # noqa: ANN001, ANN202
+    return model, np.array([n not in SPINE_ROTATIONS for n in model.dof_names], float)
+
+
+def _without_springs(model):  # noqa: ANN001, ANN202
+    # the cost's own copy of the passive model, springs removed (the EOM keep theirs)
+    joints = [dataclasses.replace(j, stiffness=0.0) for j in model.joints]
+    return passive_module.PassiveMomentModel(model.dof_names, joints, model.scale,
+                                             model.legs), None
+
+
+def spine_rotation_cost(out: Path) -> dict[str, object]:
+    with _passive_cost(_without_spine_rotations):
         return {"spine rotations without passive-moment cost": predict(WALK, out, {})}
 
 
 def mtp_spring_cost(out: Path) -> dict[str, object]:
-    cls = passive_moment_square.PassiveMomentSquare
-    shipped = cls.__init__
-
-    def without_springs(self, model, limits):  # noqa: ANN001, ANN202
-        # the cost's own copy of the passive model, springs removed (the EOM keep theirs)
-        joints = [dataclasses.replace(j, stiffness=0.0) for j in model.joints]
-        shipped(self, passive_module.PassiveMomentModel(model.dof_names, joints, model.scale,
-                                                        model.legs), limits)
-
-    with patch.object(cls, "__init__", without_springs):
+    with _passive_cost(_without_springs):
         return {"passive cost without the MTP spring":
                 predict(WALK, out, {"passive_moments.mtp": "falisse2022"})}
+
+
+#: the dose rows of mtp-stiffness: (spring N m/rad, damper N m s/rad) put in the place of
+#: ``falisse2022``'s 25 and 2
+MTP_DOSES = ((10.0, 2.0), (5.0, 2.0), (1.0, 2.0), (0.0, 2.0), (25.0, 0.1))
 
 
 def mtp_stiffness(out: Path) -> dict[str, object]:
@@ -176,14 +192,26 @@ def mtp_stiffness(out: Path) -> dict[str, object]:
     data["model"] = str(model)
     config = out / "walk_sagittal_toes.yaml"
     config.write_text(json.dumps(data))  # JSON is YAML
+    toes = {"contact.forefoot_points": ["met1", "met5", "toe"]}
+    lumped = toes | {"passive_moments.mtp": "falisse2022"}
     rows = {}
-    for mtp in passive_module.MTP_SPRINGS:
-        k, d = passive_module.MTP_SPRINGS[mtp]
-        rows[f"toes loaded, MTP {mtp} ({k:g} N m/rad, {d:g} N m s/rad)"] = predict(
-            config, out / mtp, {"passive_moments.mtp": mtp,
-                                "contact.forefoot_points": ["met1", "met5", "toe"]})
+    for mtp, joint in passive_module.MTP_JOINTS.items():
+        rows[f"toes loaded, MTP {mtp} ({joint.stiffness:g} N m/rad, {joint.damping:g} N m "
+             f"s/rad)"] = predict(config, out / mtp, toes | {"passive_moments.mtp": mtp})
     rows["toes unloaded (forefoot points met1, met5)"] = predict(
         config, out / "unloaded", {"contact.forefoot_points": ["met1", "met5"]})
+    shipped = passive_module.MTP_JOINTS["falisse2022"]
+    for k, d in MTP_DOSES:
+        dose = dataclasses.replace(shipped, stiffness=k, damping=d)
+        with patch.dict(passive_module.MTP_JOINTS, {"falisse2022": dose}):
+            rows[f"toes loaded, MTP {k:g} N m/rad, {d:g} N m s/rad"] = predict(
+                config, out / f"k{k:g}_d{d:g}", lumped)
+    with _passive_cost(_without_springs):
+        rows["toes loaded, falisse2022, its spring out of the cost"] = predict(
+            config, out / "spring_cost_0", lumped)
+    rows["toes loaded, falisse2022, the toe actuator's effort x100"] = predict(
+        config, out / "toe_effort_x100",
+        lumped | {"measure.joint_weights": {"left_toe_flexion": 100.0}})
     return rows
 
 

@@ -2,17 +2,22 @@
 
 from __future__ import annotations
 
+import typing
+
 import casadi as ca
 import numpy as np
 import pytest
 
 from predyn.skeleton.passive import (
+    DEFAULT_MTP,
+    MTP_JOINTS,
     PassiveJoint,
     PassiveMomentModel,
     RienerEdrichLeg,
     human55_passive_joints,
     riener_edrich_legs,
 )
+from predyn.tasks.walk.schema import PassiveConfig
 
 DEG = np.pi / 180
 
@@ -68,6 +73,10 @@ def test_the_mtp_spring_is_chosen_by_its_source() -> None:
     assert knee == [j for j in human55_passive_joints(names) if "knee" in j.dof]
     with pytest.raises(ValueError, match="dhondt2024"):
         human55_passive_joints(names, mtp="stiff")
+    # the walk schema spells the choices out (config loading does not import CasADi)
+    field = PassiveConfig.model_fields["mtp"]
+    assert set(typing.get_args(field.annotation)) == set(MTP_JOINTS)
+    assert field.default == DEFAULT_MTP
 
 
 def test_mirror_rule_gives_the_published_flexion_positive_knee() -> None:

@@ -10,7 +10,7 @@ with K1 < 0 < K2 (a restoring moment once q passes theta2) and K3 > 0 > K4 (once
 below theta1). This is the form and these are the coefficients of PredSim / 3dpredictsim /
 OpenCap (Falisse et al. 2019, J R Soc Interface 16:20190402), which cite Anderson & Pandy
 (1999, CMBBE 2:201-231) for the exponentials; damping 0.1 N m s/rad on every non-floating DOF
-and an MTP spring and damper (``MTP_SPRINGS``: D'Hondt et al. 2024 by default, or Falisse et al.
+and an MTP spring and damper (``MTP_JOINTS``: D'Hondt et al. 2024 by default, or Falisse et al.
 2022).
 The coefficients are re-signed for predyn's conventions (hip flexion +, knee flexion +, ankle
 dorsiflexion +, toe dorsiflexion +, trunk flexion +) with the mirror rule q' = -q, M' = -M:
@@ -27,6 +27,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, replace
+from typing import Literal
 
 import casadi as ca
 import numpy as np
@@ -103,23 +104,27 @@ _ANKLE = PassiveJoint("ankle_flexion", -2.03, 38.11, 0.18, -12.12, -0.74, 0.52,
                       damping=DEFAULT_DAMPING, source=_AP)
 _SUBTALAR = PassiveJoint("subtalar", -60.21, 16.32, 60.21, -16.32, -0.65, 0.65,
                          damping=DEFAULT_DAMPING, source=_AP)
-_MTP = PassiveJoint("toe_flexion", -0.9, 14.87, 0.18, -70.08, 0.0, 1.13446,
-                    damping=DEFAULT_DAMPING, source=_AP)
-#: The MTP's linear spring k (N m/rad) and damper d (N m s/rad) on top of its limit torque,
-#: by source. ``falisse2022``: the two-segment foot of Falisse et al. (2022, PLoS ONE
-#: 17:e0256311; PredSim's ``mtp_type = '2022paper'``), whose joint is passive and whose 25 N
-#: m/rad stands for everything that resists toe dorsiflexion, the plantar fascia's windlass
-#: included. ``dhondt2024``: the joint's own spring in the four-segment foot of D'Hondt et al.
-#: (2024, PLoS Comput Biol 20:e1012219; PredSim's ``DHondt_et_al_2024_4seg``), where the
-#: plantar fascia is a ligament of its own, with PredSim's default damping. A windlass pulls
-#: only while the arch is loaded; a constant 25 N m/rad also holds down the toes of a foot
-#: that is lifting off, where the loaded fascia has let go, and on predyn's torque-driven
-#: walk it removes the ankle's push-off (docs/walking.md, Physiology).
-MTP_SPRINGS: dict[str, tuple[float, float]] = {"falisse2022": (25.0, 2.0),
-                                               "dhondt2024": (1.0, DEFAULT_DAMPING)}
-MTP_SOURCES = {"falisse2022": "MTP spring Falisse et al. 2022",
-               "dhondt2024": "MTP spring D'Hondt et al. 2024, PredSim default damping"}
-DEFAULT_MTP = "dhondt2024"
+_MTP = PassiveJoint("toe_flexion", -0.9, 14.87, 0.18, -70.08, 0.0, 1.13446, source=_AP)
+#: The sources of the MTP's linear spring and damper (keys of :data:`MTP_JOINTS`).
+MtpSpring = Literal["dhondt2024", "falisse2022"]
+#: The MTP's element by the source of its linear spring k (N m/rad) and damper d (N m s/rad),
+#: on top of its limit torque. ``falisse2022``: the two-segment foot of Falisse et al. (2022,
+#: PLoS ONE 17:e0256311; PredSim's ``mtp_type = '2022paper'``), whose joint is passive and
+#: whose 25 N m/rad stands for everything that resists toe dorsiflexion, the plantar fascia's
+#: windlass included. ``dhondt2024``: the joint's own spring in the four-segment foot of
+#: D'Hondt et al. (2024, PLoS Comput Biol 20:e1012219; PredSim's ``DHondt_et_al_2024_4seg``),
+#: where the plantar fascia is a ligament of its own, with PredSim's default damping. A
+#: windlass pulls only while the arch is loaded; a constant 25 N m/rad also holds down the
+#: toes of a foot that is lifting off, where the loaded fascia has let go, and on predyn's
+#: torque-driven walk it removes the ankle's push-off (docs/walking.md, Physiology).
+MTP_JOINTS: dict[str, PassiveJoint] = {
+    "falisse2022": replace(_MTP, stiffness=25.0, damping=2.0,
+                           source=_AP + "; MTP spring Falisse et al. 2022"),
+    "dhondt2024": replace(_MTP, stiffness=1.0, damping=DEFAULT_DAMPING,
+                          source=_AP + "; MTP spring D'Hondt et al. 2024, PredSim default "
+                                       "damping"),
+}
+DEFAULT_MTP: MtpSpring = "dhondt2024"
 # gait2392 lumbar_extension is extension-positive: mirrored to flexion-positive below.
 _LUMBAR_EXTENSION = PassiveJoint("flexion", -0.35, 30.72, 0.25, -20.36, -0.5236, 0.17,
                                  damping=DEFAULT_DAMPING, source=_AP)
@@ -143,21 +148,19 @@ def riener_edrich_legs(dof_names: Iterable[str]) -> list[RienerEdrichLeg]:
 
 
 def human55_passive_joints(dof_names: Iterable[str], exclude: Iterable[str] = (),
-                           mtp: str = DEFAULT_MTP) -> list[PassiveJoint]:
+                           mtp: MtpSpring = DEFAULT_MTP) -> list[PassiveJoint]:
     """The passive element of every actuated DOF of human55 (and its sagittal reductions).
 
     Legs and trunk get the published exponentials; every other non-pelvis DOF gets the
     default damping. Sides need no flip: human55's left and right axes are mirrored, so each
     DOF's positive sense is anatomical (flexion, adduction, internal rotation) on both sides.
-    ``mtp`` names the toe joint's spring and damper (a key of :data:`MTP_SPRINGS`).
+    ``mtp`` names the toe joint's spring and damper (a key of :data:`MTP_JOINTS`).
     """
-    if mtp not in MTP_SPRINGS:
-        raise ValueError(f"mtp: expected one of {sorted(MTP_SPRINGS)}, got {mtp!r}")
-    k, d = MTP_SPRINGS[mtp]
-    toe = replace(_MTP, stiffness=k, damping=d, source=f"{_MTP.source}; {MTP_SOURCES[mtp]}")
+    if mtp not in MTP_JOINTS:
+        raise ValueError(f"mtp: expected one of {sorted(MTP_JOINTS)}, got {mtp!r}")
     legs = {"hip_flexion": _HIP_FLEXION, "hip_adduction": _HIP_ADDUCTION,
             "hip_rotation": _HIP_ROTATION, "knee_flexion": _KNEE_EXTENSION.mirrored(),
-            "ankle_flexion": _ANKLE, "subtalar": _SUBTALAR, "toe_flexion": toe}
+            "ankle_flexion": _ANKLE, "subtalar": _SUBTALAR, "toe_flexion": MTP_JOINTS[mtp]}
     spine = {"flexion": _LUMBAR_EXTENSION.mirrored(), "bending": _LUMBAR_BENDING,
              "rotation": _LUMBAR_ROTATION}
     skip = set(exclude)

@@ -19,7 +19,12 @@ import numpy as np
 from pydantic import Field
 
 from predyn.config.base import Real
-from predyn.skeleton.passive import PassiveMomentModel, human55_passive_joints
+from predyn.skeleton.passive import (
+    DEFAULT_MTP,
+    MtpSpring,
+    PassiveMomentModel,
+    human55_passive_joints,
+)
 from predyn.task.forces import ForceElement, ForceElementConfig
 
 if TYPE_CHECKING:
@@ -40,8 +45,8 @@ class PassiveMoments(ForceElement):
         kind: Literal["passive-moments"]
         #: factor on every published coefficient (1: as published; 0: no passive moments)
         scale: Annotated[Real, Field(ge=0.0, le=10.0)] = 1.0
-        #: the toe joint's spring and damper (``predyn.skeleton.passive.MTP_SPRINGS``)
-        mtp: Literal["dhondt2024", "falisse2022"] = "dhondt2024"
+        #: the toe joint's spring and damper (``predyn.skeleton.passive.MTP_JOINTS``)
+        mtp: MtpSpring = DEFAULT_MTP
 
     def __init__(self, model: PassiveMomentModel):
         self.model = model

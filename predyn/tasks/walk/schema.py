@@ -90,10 +90,10 @@ class PassiveConfig(Strict):
     #: muscles and ligaments, Riener & Edrich 1999) or ``anderson`` (limit torques of
     #: Anderson & Pandy 1999 as PredSim uses them next to its muscles)
     legs: Literal["riener-edrich", "anderson"] = "riener-edrich"
-    #: the toe (MTP) joint's spring and damper (``predyn.skeleton.passive.MTP_SPRINGS``):
+    #: the toe (MTP) joint's spring and damper (``predyn.skeleton.passive.MTP_JOINTS``):
     #: ``dhondt2024`` (1 N m/rad, 0.1 N m s/rad: the joint's own, D'Hondt et al. 2024) or
     #: ``falisse2022`` (25 N m/rad, 2 N m s/rad: the plantar fascia lumped in, Falisse et
-    #: al. 2022)
+    #: al. 2022). Spelled out here, not imported: config loading does not import CasADi
     mtp: Literal["dhondt2024", "falisse2022"] = "dhondt2024"
 
 
