@@ -21,8 +21,10 @@ ground: {kind: incline, angle: -5.0}   # deg; negative: downhill
 # The performance measure: the effort of the actuators, plus what stretched tissue and fast
 # segment motions cost (PredSim's passive-torque and acceleration terms, Falisse et al. 2019;
 # docs/walking.md "Physiology"): passive moments are not free, a trunk rocking about the hips
-# is not either.
-measure: {kind: effort, passive_weight: 3.0, acceleration_weight: 0.01}
+# is not either. The squared power of each active torque (|tau q'| / 100 W) prices the work
+# that effort alone leaves free: without it the whole body yaws ~75 deg about the stance hip
+# (docs/walking.md, Results "A cost on the actuators' power").
+measure: {kind: effort, passive_weight: 3.0, acceleration_weight: 0.01, power_weight: 0.3}
 # Physiology (docs/walking.md, "Physiology"): passive joint moments in the equations of
 # motion (Riener & Edrich legs, Anderson & Pandy limit torques, PredSim damping), first-order
 # torque actuators whose excitations the effort counts (t_a = 35 ms), and legs that cannot

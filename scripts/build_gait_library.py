@@ -6,7 +6,7 @@ Each entry is the best solution found of its config's problem among its starts (
 
 - ``cold``: ``predyn predict CONFIG --cold`` (the config's own start, without the library);
 - ``library``: the config solved warm from the library's current entry, if there is one;
-- ``arms-down``: from the best of those, the same problem with the arms held down (declared
+- ``arms-down``: from the best of those (or the current entry), the same problem with the arms held down (declared
   ranges: shoulder abduction -10..30 deg, elbow flexion 0..60 deg) solved warm, then the
   config's problem (arms free) solved warm from that. The iterates of a 55-DOF solve raise
   the arms early and keep them up; hanging arms are a better optimum of the same problem
@@ -229,8 +229,10 @@ def main(argv: list[str] | None = None) -> int:
                             else None)
                     if base is not None:
                         record(start, via_stride(config, base, out), out, t0)
-                elif start in ("arms-down", "pelvis-held") and runs:
-                    base = Solution.load(min(runs.values())[1])
+                elif start in ("arms-down", "pelvis-held") and (
+                        runs or (dest / "solution.npz").is_file()):
+                    base = (Solution.load(min(runs.values())[1]) if runs
+                            else Solution.load(dest))
                     held = warm(config, base, Path(tmp) / "held",
                                 ARMS_DOWN if start == "arms-down" else PELVIS_HELD)
                     print(f"[{start}] held: {held.status}, {held.iterations} it, objective "
