@@ -6,14 +6,17 @@ Each entry is the best solution found of its config's problem among its starts (
 
 - ``cold``: ``predyn predict CONFIG --cold`` (the config's own start, without the library);
 - ``library``: the config solved warm from the library's current entry, if there is one;
-- ``arms-down``: from the best of those (or the current entry), the same problem with the arms held down (declared
-  ranges: shoulder abduction -10..30 deg, elbow flexion 0..60 deg) solved warm, then the
-  config's problem (arms free) solved warm from that. The iterates of a 55-DOF solve raise
-  the arms early and keep them up; hanging arms are a better optimum of the same problem
-  (lower objective), which this continuation reaches. Nothing of it stays in the problem.
+- ``arms-down``: from the best of those (or the current entry), the same problem with the
+  arms held down (declared ranges: shoulder abduction -10..30 deg, elbow flexion 0..60 deg)
+  solved warm, then the config's problem (arms free) solved warm from that. The iterates of
+  a 55-DOF solve raise the arms early and keep them up; hanging arms are a better optimum of
+  the same problem (lower objective), which this continuation reaches. Nothing of it stays
+  in the problem.
 - ``pelvis-held``: as ``arms-down``, with the pelvis rotation held to -10..10 deg (declared)
   and then released: the 55-DOF optimum turns the whole body about the stance hip by ~40 deg
-  each way (docs/walking.md, Results); this looks for a lower optimum without that turn.
+  each way (docs/walking.md, Results); this looks for a lower optimum without that turn. It
+  made the shipped entry under the power cost (from the effort-only entry, then
+  ``arms-down`` from it: docs/walking.md, Results).
 - ``via-stride``: from the best so far (or the current entry), the full gait cycle without the
   mirror symmetry (``task: stride``, twice the intervals) solved warm from that step and its
   mirror image, then the step solved warm from the stride's first half. The stride has more
