@@ -23,8 +23,19 @@ joint_ranges: {right_knee_flexion: [0.0, 20.0]}   # deg: the brace
 # docs/walking.md "Physiology"): passive moments are not free, a trunk rocking about the hips
 # is not either. The squared power of each active torque (|tau q'| / 100 W) prices the work
 # that effort alone leaves free: without it the whole body yaws ~75 deg about the stance hip
-# (docs/walking.md, Results "A cost on the actuators' power").
-measure: {kind: effort, passive_weight: 3.0, acceleration_weight: 0.01, power_weight: 0.3}
+# (docs/walking.md, Results "A cost on the actuators' power"). The spine's effort counted
+# once: human55 bends at four levels in series where one lumbar actuator of 300 N m carries
+# the moment in the sources, so each level's effort is weighted tau_max^2 / (4 * 300^2)
+# (flexion 250, bending 200, rotation 100 N m; docs/walking.md, Results).
+measure:
+  kind: effort
+  passive_weight: 3.0
+  acceleration_weight: 0.01
+  power_weight: 0.3
+  joint_weights: {l5s1_flexion: 0.1736, l5s1_bending: 0.1111, l5s1_rotation: 0.0278,
+                  l3l4_flexion: 0.1736, l3l4_bending: 0.1111, l3l4_rotation: 0.0278,
+                  t12l1_flexion: 0.1736, t12l1_bending: 0.1111, t12l1_rotation: 0.0278,
+                  t6t7_flexion: 0.1736, t6t7_bending: 0.1111, t6t7_rotation: 0.0278}
 # Physiology (docs/walking.md, "Physiology"): passive joint moments in the equations of
 # motion (Riener & Edrich legs, Anderson & Pandy limit torques, PredSim damping), first-order
 # torque actuators whose excitations the effort counts (t_a = 35 ms), and legs that cannot

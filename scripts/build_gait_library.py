@@ -61,7 +61,7 @@ ROOT = Path(__file__).resolve().parents[1]
 STARTS = ("cold", "library", "arms-down", "pelvis-held", "via-stride", "level-first", "from")
 #: library name -> (config it is solved from, its starts in order; see the docstring)
 GAITS = {"human55_walk_1.3": (ROOT / "configs" / "walk.yaml",
-                              ("cold", "library", "arms-down", "via-stride")),
+                              ("cold", "library", "pelvis-held", "arms-down", "via-stride")),
          "human55_stair_0.17": (ROOT / "configs" / "stair_step.yaml",
                                 ("level-first", "library"))}
 #: the declared arm ranges of the arms-down continuation (deg; each applies to both sides)
