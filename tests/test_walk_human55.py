@@ -256,3 +256,32 @@ def test_joint_weights_apply_to_the_twin_and_the_stage_keeps_its_own(tmp_path: P
     with pytest.raises(ConfigError, match="twin") as err:
         walk.build(load_config(path), tmp_path / "out", log=None)
     assert "measure.joint_weights.left_knee_flexion" in str(err.value)
+
+
+#: the 55-DOF walking configs that share the level walk's measure (docs/walking.md, Results)
+WALKING_CONFIGS = ("walk", "walk_fast", "walk_backpack", "walk_slope", "walk_slope_down",
+                   "stride", "stride_knee_brace", "stride_weak_ankle")
+
+
+def test_the_spine_s_effort_is_counted_once(tmp_path: Path) -> None:
+    """The shipped spine weights are tau_max,i^2 / (4 * 300^2): the four levels together pay
+    what the sources' one lumbar actuator of 300 N m pays, whatever the model's limits are;
+    every 55-DOF walking config carries the level walk's measure."""
+    pred = walk.build(load_config(write_config(tmp_path, human55_walk_data(4), "w.yaml")),
+                      tmp_path / "out", log=None)
+    names = [pred.skeleton.dof_names[i] for i in pred.problem.actuated]
+    limits = dict(zip(names, pred.problem.tau_limits, strict=True))
+    measure = config_data(WALK55_CONFIG)["measure"]
+    weights = measure["joint_weights"]
+    spine = [n for n in limits if n.split("_")[0] in ("l5s1", "l3l4", "t12l1", "t6t7")]
+    assert sorted(weights) == sorted(spine) and len(spine) == 12
+    for name in spine:
+        assert weights[name] == pytest.approx(limits[name] ** 2 / (4 * 300.0**2), abs=1e-4)
+    # a lateral moment M shared by the four levels costs (M / 300 N m)^2, as one joint would
+    bending = [limits[n] for n in spine if n.endswith("_bending")]
+    m = 50.0
+    assert sum(weights[f"{lv}_bending"] * (m / t) ** 2 for lv, t in
+               zip(("l5s1", "l3l4", "t12l1", "t6t7"), bending, strict=True)) == \
+        pytest.approx((m / 300.0) ** 2, rel=1e-3)
+    for name in WALKING_CONFIGS:
+        assert config_data(WALK55_CONFIG.parent / f"{name}.yaml")["measure"] == measure, name
