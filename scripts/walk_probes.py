@@ -21,6 +21,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # warm from a walk folder
     python scripts/walk_probes.py arms-down-from DIR [--out DIR]  # 55 DOF, the arms held
                                                                # and released, from a folder
+    python scripts/walk_probes.py arm-weights [--out DIR]      # 55 DOF, the arms' effort
+                                                               # priced x100 and x1000
 
 - ``ankle-bound``: ``configs/walk_sagittal.yaml`` with the ankle's upper bound moved from +20
   to +35 deg (its holdable range widened after it is computed), once with the shipped
@@ -69,6 +71,9 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
   a walk folder (e.g. the walk held to +-10 deg of pelvis rotation), at most 150 iterations.
 - ``arms-down-from``: ``configs/walk.yaml`` warm from a walk folder (e.g. the cold walk's,
   arms raised) with the arms held by the library build's ``ARMS_DOWN`` ranges, then released.
+- ``arm-weights``: ``configs/walk.yaml`` from the library with the effort of every arm DOF
+  (clavicle to wrist) weighted 100, then 1000, the config's own joint weights kept (PredSim
+  prices its arm excitations far above the rest): do the arms then hang and swing?
 
 Each prints its figures and ends with one JSON line.
 """
@@ -418,6 +423,22 @@ def yaw_momentum(folder: Path) -> dict[str, object]:
     return out
 
 
+#: the arm DOF of human55 (each side), whose effort arm-weights prices
+ARM_DOF = ("clavicle_elevation", "clavicle_protraction", "shoulder_flexion",
+           "shoulder_abduction", "shoulder_rotation", "elbow_flexion", "elbow_pronation",
+           "wrist_flexion", "wrist_deviation")
+
+
+def arm_weights(out: Path) -> dict[str, object]:
+    shipped = read_yaml(WALK)["measure"].get("joint_weights") or {}
+    rows = {}
+    for w in (100.0, 1000.0):
+        arms = {f"{side}_{dof}": w for side in ("left", "right") for dof in ARM_DOF}
+        rows[f"arm effort x{w:g}"] = predict(
+            WALK, out / f"x{w:g}", {"measure.joint_weights": {**shipped, **arms}})
+    return rows
+
+
 #: probes that read walk folders (how many) instead of solving from the shipped config
 FOLDER_PROBES = {"free-moment": 1, "yaw-momentum": 1, "effort-split": 2, "power-from": 1,
                  "arms-down-from": 1}
@@ -427,7 +448,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("probe", choices=("ankle-bound", "hip-rotation", "spine-rotation-cost",
                                       "soft-leg-stops", "turn-cost", "mtp-spring-cost",
-                                      "mtp-stiffness", *FOLDER_PROBES))
+                                      "mtp-stiffness", "arm-weights", *FOLDER_PROBES))
     ap.add_argument("folders", nargs="*", type=Path,
                     help="walk result folders: one for free-moment, yaw-momentum, power-from "
                          "and arms-down-from (the start), two for effort-split")
@@ -453,7 +474,7 @@ def main(argv: list[str] | None = None) -> int:
                "spine-rotation-cost": spine_rotation_cost,
                "soft-leg-stops": soft_leg_stops, "turn-cost": turn_cost,
                "mtp-spring-cost": mtp_spring_cost,
-               "mtp-stiffness": mtp_stiffness}[args.probe]
+               "mtp-stiffness": mtp_stiffness, "arm-weights": arm_weights}[args.probe]
         result = run(out)
     for label, figures in result.items():
         print(f"{label:45s} " + "  ".join(
