@@ -23,6 +23,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # and released, from a folder
     python scripts/walk_probes.py arm-weights [--out DIR]      # 55 DOF, the arms' effort
                                                                # priced x100 and x1000
+    python scripts/walk_probes.py force-rate [--out DIR]       # 55 DOF, the contact force
+                                                               # rate priced (t_c 0.035-0.2 s)
 
 - ``ankle-bound``: ``configs/walk_sagittal.yaml`` with the ankle's upper bound moved from +20
   to +35 deg (its holdable range widened after it is computed), once with the shipped
@@ -74,6 +76,9 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
 - ``arm-weights``: ``configs/walk.yaml`` from the library with the effort of every arm DOF
   (clavicle to wrist) weighted 100, then 1000, the config's own joint weights kept (PredSim
   prices its arm excitations far above the rest): do the arms then hang and swing?
+- ``force-rate``: ``configs/walk.yaml`` from the library with the force-rate term of
+  ``ContactForceSquare`` on (``contact.force_time_constant`` ``FORCE_RATE_TIME_CONSTANTS``):
+  which of the vertical GRF's extra maxima does a smoother contact force remove?
 
 Each prints its figures and ends with one JSON line.
 """
@@ -439,6 +444,24 @@ def arm_weights(out: Path) -> dict[str, object]:
     return rows
 
 
+#: force-rate's time constants t_c (s): the actuators' 35 ms, then longer
+FORCE_RATE_TIME_CONSTANTS = (0.035, 0.1, 0.2)
+
+
+def force_rate(out: Path) -> dict[str, object]:
+    rows = {}
+    for tc in FORCE_RATE_TIME_CONSTANTS:
+        row = predict(WALK, out / f"tc{tc:g}", {"contact.force_time_constant": tc})
+        result = json.loads((out / f"tc{tc:g}" / "validation.json").read_text())
+        curve = result["curves"]["vgrf_bw"]
+        pct, bw = curve["pct"], curve["predicted"]
+        stance = result["toe_off_pct"]
+        row["vgrf_maxima_at_pct"] = [round(pct[i]) for i in range(1, len(bw) - 1)
+                                     if bw[i - 1] < bw[i] >= bw[i + 1] and pct[i] < stance]
+        rows[f"force time constant {tc:g} s"] = row
+    return rows
+
+
 #: probes that read walk folders (how many) instead of solving from the shipped config
 FOLDER_PROBES = {"free-moment": 1, "yaw-momentum": 1, "effort-split": 2, "power-from": 1,
                  "arms-down-from": 1}
@@ -448,7 +471,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("probe", choices=("ankle-bound", "hip-rotation", "spine-rotation-cost",
                                       "soft-leg-stops", "turn-cost", "mtp-spring-cost",
-                                      "mtp-stiffness", "arm-weights", *FOLDER_PROBES))
+                                      "mtp-stiffness", "arm-weights", "force-rate",
+                                      *FOLDER_PROBES))
     ap.add_argument("folders", nargs="*", type=Path,
                     help="walk result folders: one for free-moment, yaw-momentum, power-from "
                          "and arms-down-from (the start), two for effort-split")
@@ -474,7 +498,8 @@ def main(argv: list[str] | None = None) -> int:
                "spine-rotation-cost": spine_rotation_cost,
                "soft-leg-stops": soft_leg_stops, "turn-cost": turn_cost,
                "mtp-spring-cost": mtp_spring_cost,
-               "mtp-stiffness": mtp_stiffness, "arm-weights": arm_weights}[args.probe]
+               "mtp-stiffness": mtp_stiffness, "arm-weights": arm_weights,
+               "force-rate": force_rate}[args.probe]
         result = run(out)
     for label, figures in result.items():
         print(f"{label:45s} " + "  ".join(
