@@ -25,6 +25,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # priced x100 and x1000
     python scripts/walk_probes.py force-rate [--out DIR]       # 55 DOF, the contact force
                                                                # rate priced (t_c 0.035-0.2 s)
+    python scripts/walk_probes.py shoulder-bound [--out DIR]   # 55 DOF, the shoulders'
+                                                               # adduction bound at -5 deg
 
 - ``ankle-bound``: ``configs/walk_sagittal.yaml`` with the ankle's upper bound moved from +20
   to +35 deg (its holdable range widened after it is computed), once with the shipped
@@ -79,6 +81,9 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
 - ``force-rate``: ``configs/walk.yaml`` from the library with the force-rate term of
   ``ContactForceSquare`` on (``contact.force_time_constant`` ``FORCE_RATE_TIME_CONSTANTS``):
   which of the vertical GRF's extra maxima does a smoother contact force remove?
+- ``shoulder-bound``: ``configs/walk.yaml`` from the library with the shoulders' abduction
+  range starting at -5 deg instead of the model's -30 (declared, both sides): do the arms
+  lean on that bound? Then the same with the arms' effort x100 (as ``arm-weights``).
 
 Each prints its figures and ends with one JSON line.
 """
@@ -444,6 +449,20 @@ def arm_weights(out: Path) -> dict[str, object]:
     return rows
 
 
+#: shoulder-bound's declared abduction range (deg; it applies to both sides)
+SHOULDER_BOUND = {"left_shoulder_abduction": [-5.0, 180.0]}
+
+
+def shoulder_bound(out: Path) -> dict[str, object]:
+    shipped = read_yaml(WALK)["measure"].get("joint_weights") or {}
+    arms = {f"{side}_{dof}": 100.0 for side in ("left", "right") for dof in ARM_DOF}
+    return {"shoulder abduction >= -5 deg": predict(
+                WALK, out / "bound", {"joint_ranges": SHOULDER_BOUND}),
+            "the same, the arms' effort x100": predict(
+                WALK, out / "bound_arms_x100", {"joint_ranges": SHOULDER_BOUND,
+                                                "measure.joint_weights": {**shipped, **arms}})}
+
+
 #: force-rate's time constants t_c (s): the actuators' 35 ms, then longer
 FORCE_RATE_TIME_CONSTANTS = (0.035, 0.1, 0.2)
 
@@ -472,7 +491,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("probe", choices=("ankle-bound", "hip-rotation", "spine-rotation-cost",
                                       "soft-leg-stops", "turn-cost", "mtp-spring-cost",
                                       "mtp-stiffness", "arm-weights", "force-rate",
-                                      *FOLDER_PROBES))
+                                      "shoulder-bound", *FOLDER_PROBES))
     ap.add_argument("folders", nargs="*", type=Path,
                     help="walk result folders: one for free-moment, yaw-momentum, power-from "
                          "and arms-down-from (the start), two for effort-split")
@@ -499,7 +518,7 @@ def main(argv: list[str] | None = None) -> int:
                "soft-leg-stops": soft_leg_stops, "turn-cost": turn_cost,
                "mtp-spring-cost": mtp_spring_cost,
                "mtp-stiffness": mtp_stiffness, "arm-weights": arm_weights,
-               "force-rate": force_rate}[args.probe]
+               "force-rate": force_rate, "shoulder-bound": shoulder_bound}[args.probe]
         result = run(out)
     for label, figures in result.items():
         print(f"{label:45s} " + "  ".join(
