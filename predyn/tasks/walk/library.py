@@ -107,10 +107,13 @@ class LibraryGait:
 
     def multipliers_apply(self, pred: WalkPrediction) -> bool:
         """Whether the entry's IPOPT multipliers belong to the task's NLP: :meth:`same_nlp`
-        under the same measure (other weights make another optimum, whose multipliers these
-        are not)."""
+        under the same measure, its terms and their weights by name and its per-DOF
+        ``joint_weights`` (other weights make another optimum, whose multipliers these are
+        not; an entry that does not record its joint weights counts as unweighted)."""
+        weights = self.solution.summary.get("joint_weights") or {}
         return (self.same_nlp(pred)
-                and self.solution.summary.get("measure") == pred.problem.measure.name)
+                and self.solution.summary.get("measure") == pred.problem.measure.name
+                and weights == dict(pred.config.measure.joint_weights or {}))
 
 
 def entries(library: Path = LIBRARY) -> list[LibraryGait]:
