@@ -27,6 +27,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # rate priced (t_c 0.035-0.2 s)
     python scripts/walk_probes.py shoulder-bound [--out DIR]   # 55 DOF, the shoulders'
                                                                # adduction bound at -5 deg
+    python scripts/walk_probes.py at-bounds DIR                # the DOF of a walk that
+                                                               # reach their NLP bounds
 
 - ``ankle-bound``: ``configs/walk_sagittal.yaml`` with the ankle's upper bound moved from +20
   to +35 deg (its holdable range widened after it is computed), once with the shipped
@@ -84,6 +86,10 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
 - ``shoulder-bound``: ``configs/walk.yaml`` from the library with the shoulders' abduction
   range starting at -5 deg instead of the model's -30 (declared, both sides): do the arms
   lean on that bound? Then the same with the arms' effort x100 (as ``arm-weights``).
+- ``at-bounds``: the DOF of a walk folder whose angle comes within 0.5 deg of a bound of the
+  NLP it was solved with (the model's range, narrowed by ``joint_ranges`` and by the
+  passive moments' holdable range): where a hard bound, which costs nothing, holds the
+  walk.
 
 Each prints its figures and ends with one JSON line.
 """
@@ -449,6 +455,31 @@ def arm_weights(out: Path) -> dict[str, object]:
     return rows
 
 
+#: at-bounds: how near a bound an angle counts as on it (deg)
+AT_BOUND_DEG = 0.5
+
+
+def at_bounds(folder: Path) -> dict[str, object]:
+    step = Solution.load(folder)
+    pred = walk_of(folder)
+    b = pred.problem.bounds
+    rows = {}
+    # (human55's joints are one DOF each: a DOF's index is its q index)
+    for i in pred.skeleton.rotational_dofs:
+        name = pred.skeleton.dof_names[i]
+        lo, hi = np.degrees(b.q_lower[i]), np.degrees(b.q_upper[i])
+        q = np.degrees(step.q[i])
+        near_lo, near_hi = q.min() - lo < AT_BOUND_DEG, hi - q.max() < AT_BOUND_DEG
+        if near_lo or near_hi:
+            rows[name] = {"range_deg": [round(float(q.min()), 2), round(float(q.max()), 2)],
+                          "bounds_deg": [round(float(lo), 2), round(float(hi), 2)],
+                          "at": "lower" if near_lo and not near_hi else
+                                "upper" if near_hi and not near_lo else "both",
+                          "share_of_points_at_bound": round(float(np.mean(
+                              (q - lo < AT_BOUND_DEG) | (hi - q < AT_BOUND_DEG))), 2)}
+    return rows
+
+
 #: shoulder-bound's declared abduction range (deg; it applies to both sides)
 SHOULDER_BOUND = {"left_shoulder_abduction": [-5.0, 180.0]}
 
@@ -483,7 +514,7 @@ def force_rate(out: Path) -> dict[str, object]:
 
 #: probes that read walk folders (how many) instead of solving from the shipped config
 FOLDER_PROBES = {"free-moment": 1, "yaw-momentum": 1, "effort-split": 2, "power-from": 1,
-                 "arms-down-from": 1}
+                 "arms-down-from": 1, "at-bounds": 1}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -512,6 +543,8 @@ def main(argv: list[str] | None = None) -> int:
         result = power_from(*args.folders, out)
     elif args.probe == "arms-down-from":
         result = arms_down_from(*args.folders, out)
+    elif args.probe == "at-bounds":
+        result = at_bounds(*args.folders)
     else:
         run = {"ankle-bound": ankle_bound, "hip-rotation": hip_rotation,
                "spine-rotation-cost": spine_rotation_cost,
