@@ -1,0 +1,52 @@
+"""scripts/walk_probes.py: the probe that reads a walk folder for the DOF held on bounds."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from predyn.cli import main
+from predyn.solution import Solution
+from tests.conftest import SMALL_WALK_SOLVER, sagittal_walk_data, write_config
+
+SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
+
+
+def _walk_probes():  # noqa: ANN202 - the script as a module
+    sys.path.insert(0, str(SCRIPTS))
+    try:
+        spec = importlib.util.spec_from_file_location("walk_probes", SCRIPTS / "walk_probes.py")
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    finally:
+        sys.path.remove(str(SCRIPTS))
+    return module
+
+
+def test_at_bounds_reports_a_dof_pinned_by_a_declared_range(tmp_path: Path) -> None:
+    """A trunk held to +-1 deg (declared) sits on a bound: at-bounds reports it with its range
+    and the NLP's bounds, and reports no DOF that keeps clear of both of its bounds."""
+    data = sagittal_walk_data(10, solver=SMALL_WALK_SOLVER,
+                              joint_ranges={"l5s1_flexion": [-1.0, 1.0]})
+    config = write_config(tmp_path, data, "held.yaml")
+    assert main(["predict", str(config), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    step = Solution.load(tmp_path / "out")
+    probes = _walk_probes()
+    rows = probes.at_bounds(tmp_path / "out")
+    assert "l5s1_flexion" in rows
+    row = rows["l5s1_flexion"]
+    assert row["bounds_deg"] == [-1.0, 1.0]
+    assert -1.0 - 1e-6 <= row["range_deg"][0] <= row["range_deg"][1] <= 1.0 + 1e-6
+    assert 0.0 < row["share_of_points_at_bound"] <= 1.0
+    # every DOF not reported keeps clear of its bounds by the probe's margin
+    pred = probes.walk_of(tmp_path / "out")
+    names = pred.skeleton.dof_names
+    for i in pred.skeleton.rotational_dofs:
+        if names[i] in rows:
+            continue
+        q = np.degrees(step.q[i])
+        assert q.min() - np.degrees(pred.problem.bounds.q_lower[i]) >= probes.AT_BOUND_DEG
+        assert np.degrees(pred.problem.bounds.q_upper[i]) - q.max() >= probes.AT_BOUND_DEG
