@@ -445,14 +445,17 @@ ARM_DOF = ("clavicle_elevation", "clavicle_protraction", "shoulder_flexion",
            "wrist_flexion", "wrist_deviation")
 
 
-def arm_weights(out: Path) -> dict[str, object]:
+def arms_priced(weight: float) -> dict[str, object]:
+    """The key that weights every arm DOF's effort by ``weight``, the config's own joint
+    weights (the spine's) kept."""
     shipped = read_yaml(WALK)["measure"].get("joint_weights") or {}
-    rows = {}
-    for w in (100.0, 1000.0):
-        arms = {f"{side}_{dof}": w for side in ("left", "right") for dof in ARM_DOF}
-        rows[f"arm effort x{w:g}"] = predict(
-            WALK, out / f"x{w:g}", {"measure.joint_weights": {**shipped, **arms}})
-    return rows
+    arms = {f"{side}_{dof}": weight for side in ("left", "right") for dof in ARM_DOF}
+    return {"measure.joint_weights": {**shipped, **arms}}
+
+
+def arm_weights(out: Path) -> dict[str, object]:
+    return {f"arm effort x{w:g}": predict(WALK, out / f"x{w:g}", arms_priced(w))
+            for w in (100.0, 1000.0)}
 
 
 #: at-bounds: how near a bound an angle counts as on it (deg)
@@ -464,7 +467,7 @@ def at_bounds(folder: Path) -> dict[str, object]:
     pred = walk_of(folder)
     b = pred.problem.bounds
     rows = {}
-    # (human55's joints are one DOF each: a DOF's index is its q index)
+    # (predyn's models have one DOF per joint: a DOF's index is its q index)
     for i in pred.skeleton.rotational_dofs:
         name = pred.skeleton.dof_names[i]
         lo, hi = np.degrees(b.q_lower[i]), np.degrees(b.q_upper[i])
@@ -485,13 +488,10 @@ SHOULDER_BOUND = {"left_shoulder_abduction": [-5.0, 180.0]}
 
 
 def shoulder_bound(out: Path) -> dict[str, object]:
-    shipped = read_yaml(WALK)["measure"].get("joint_weights") or {}
-    arms = {f"{side}_{dof}": 100.0 for side in ("left", "right") for dof in ARM_DOF}
-    return {"shoulder abduction >= -5 deg": predict(
-                WALK, out / "bound", {"joint_ranges": SHOULDER_BOUND}),
+    bound = {"joint_ranges": SHOULDER_BOUND}
+    return {"shoulder abduction >= -5 deg": predict(WALK, out / "bound", bound),
             "the same, the arms' effort x100": predict(
-                WALK, out / "bound_arms_x100", {"joint_ranges": SHOULDER_BOUND,
-                                                "measure.joint_weights": {**shipped, **arms}})}
+                WALK, out / "bound_arms_x100", bound | arms_priced(100.0))}
 
 
 #: force-rate's time constants t_c (s): the actuators' 35 ms, then longer
@@ -524,8 +524,8 @@ def main(argv: list[str] | None = None) -> int:
                                       "mtp-stiffness", "arm-weights", "force-rate",
                                       "shoulder-bound", *FOLDER_PROBES))
     ap.add_argument("folders", nargs="*", type=Path,
-                    help="walk result folders: one for free-moment, yaw-momentum, power-from "
-                         "and arms-down-from (the start), two for effort-split")
+                    help="walk result folders: one for free-moment, yaw-momentum, at-bounds, "
+                         "power-from and arms-down-from (the start), two for effort-split")
     ap.add_argument("--out", type=Path, default=Path("out/walk_probes"))
     args = ap.parse_args(argv)
     need = FOLDER_PROBES.get(args.probe, 0)
