@@ -29,6 +29,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # adduction bound at -5 deg
     python scripts/walk_probes.py at-bounds DIR                # the DOF of a walk that
                                                                # reach their NLP bounds
+    python scripts/walk_probes.py heel-off [--out DIR]         # 55 DOF, the schedule's heel
+                                                               # off earlier and later
 
 - ``ankle-bound``: ``configs/walk_sagittal.yaml`` with the ankle's upper bound moved from +20
   to +35 deg (its holdable range widened after it is computed), once with the shipped
@@ -86,6 +88,9 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
 - ``shoulder-bound``: ``configs/walk.yaml`` from the library with the shoulders' abduction
   range starting at -5 deg instead of the model's -30 (declared, both sides): do the arms
   lean on that bound? Then the same with the arms' effort x100 (as ``arm-weights``).
+- ``heel-off``: ``configs/walk.yaml`` from the library with the schedule's heel off at
+  ``HEEL_OFF_FRACTIONS`` of the cycle instead of 0.31: does the vertical GRF's maximum
+  before the valley move with it?
 - ``at-bounds``: the DOF of a walk folder whose angle comes within 0.5 deg of a bound of the
   NLP it was solved with (the model's range, narrowed by ``joint_ranges`` and by the
   passive moments' holdable range): where a hard bound, which costs nothing, holds the
@@ -498,17 +503,35 @@ def shoulder_bound(out: Path) -> dict[str, object]:
 FORCE_RATE_TIME_CONSTANTS = (0.035, 0.1, 0.2)
 
 
+def vgrf_maxima_at(folder: Path) -> list[int]:
+    """Where (% of the cycle) the vertical GRF of a compared walk folder has its stance
+    maxima (the curve of its validation.json)."""
+    result = json.loads((folder / "validation.json").read_text())
+    curve = result["curves"]["vgrf_bw"]
+    pct, bw = curve["pct"], curve["predicted"]
+    return [round(pct[i]) for i in range(1, len(bw) - 1)
+            if bw[i - 1] < bw[i] >= bw[i + 1] and pct[i] < result["toe_off_pct"]]
+
+
 def force_rate(out: Path) -> dict[str, object]:
     rows = {}
     for tc in FORCE_RATE_TIME_CONSTANTS:
         row = predict(WALK, out / f"tc{tc:g}", {"contact.force_time_constant": tc})
-        result = json.loads((out / f"tc{tc:g}" / "validation.json").read_text())
-        curve = result["curves"]["vgrf_bw"]
-        pct, bw = curve["pct"], curve["predicted"]
-        stance = result["toe_off_pct"]
-        row["vgrf_maxima_at_pct"] = [round(pct[i]) for i in range(1, len(bw) - 1)
-                                     if bw[i - 1] < bw[i] >= bw[i + 1] and pct[i] < stance]
-        rows[f"force time constant {tc:g} s"] = row
+        rows[f"force time constant {tc:g} s"] = row | {
+            "vgrf_maxima_at_pct": vgrf_maxima_at(out / f"tc{tc:g}")}
+    return rows
+
+
+#: heel-off's fractions of the cycle (the shipped schedule's is 0.31, Perry)
+HEEL_OFF_FRACTIONS = (0.26, 0.36)
+
+
+def heel_off(out: Path) -> dict[str, object]:
+    rows = {}
+    for ho in HEEL_OFF_FRACTIONS:
+        row = predict(WALK, out / f"ho{ho:g}", {"contact.schedule.heel_off": ho})
+        rows[f"heel off at {ho:g}"] = row | {"vgrf_maxima_at_pct": vgrf_maxima_at(
+            out / f"ho{ho:g}")}
     return rows
 
 
@@ -522,7 +545,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("probe", choices=("ankle-bound", "hip-rotation", "spine-rotation-cost",
                                       "soft-leg-stops", "turn-cost", "mtp-spring-cost",
                                       "mtp-stiffness", "arm-weights", "force-rate",
-                                      "shoulder-bound", *FOLDER_PROBES))
+                                      "shoulder-bound", "heel-off", *FOLDER_PROBES))
     ap.add_argument("folders", nargs="*", type=Path,
                     help="walk result folders: one for free-moment, yaw-momentum, at-bounds, "
                          "power-from and arms-down-from (the start), two for effort-split")
@@ -551,7 +574,8 @@ def main(argv: list[str] | None = None) -> int:
                "soft-leg-stops": soft_leg_stops, "turn-cost": turn_cost,
                "mtp-spring-cost": mtp_spring_cost,
                "mtp-stiffness": mtp_stiffness, "arm-weights": arm_weights,
-               "force-rate": force_rate, "shoulder-bound": shoulder_bound}[args.probe]
+               "force-rate": force_rate, "shoulder-bound": shoulder_bound,
+               "heel-off": heel_off}[args.probe]
         result = run(out)
     for label, figures in result.items():
         print(f"{label:45s} " + "  ".join(
