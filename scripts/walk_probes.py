@@ -523,7 +523,7 @@ def force_rate(out: Path) -> dict[str, object]:
 
 
 #: heel-off's fractions of the cycle (the shipped schedule's is 0.31, Perry)
-HEEL_OFF_FRACTIONS = (0.26, 0.36)
+HEEL_OFF_FRACTIONS = (0.26, 0.36, 0.41)
 
 
 def heel_off(out: Path) -> dict[str, object]:
