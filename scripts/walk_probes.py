@@ -505,12 +505,16 @@ FORCE_RATE_TIME_CONSTANTS = (0.035, 0.1, 0.2)
 
 def vgrf_maxima_at(folder: Path) -> list[int]:
     """Where (% of the cycle) the vertical GRF of a compared walk folder has its stance
-    maxima (the curve of its validation.json)."""
-    result = json.loads((folder / "validation.json").read_text())
-    curve = result["curves"]["vgrf_bw"]
-    pct, bw = curve["pct"], curve["predicted"]
-    return [round(pct[i]) for i in range(1, len(bw) - 1)
-            if bw[i - 1] < bw[i] >= bw[i + 1] and pct[i] < result["toe_off_pct"]]
+    maxima: the validation's prominence on the 1 % curve its validation.json keeps (the
+    ``vgrf_local_maxima`` feature counts on the 0.25 % grid and may see one narrow maximum
+    more)."""
+    from predyn.grf import force_peaks
+    from predyn.validation.features import PEAK_PROMINENCE_BW, stance_end, window
+
+    curve = json.loads((folder / "validation.json").read_text())["curves"]["vgrf_bw"]
+    pct, bw = np.asarray(curve["pct"]), np.asarray(curve["predicted"])
+    p, v = window(pct, bw, 0.0, stance_end(pct, bw))
+    return [round(float(p[i])) for i in force_peaks(v, PEAK_PROMINENCE_BW)]
 
 
 def force_rate(out: Path) -> dict[str, object]:
