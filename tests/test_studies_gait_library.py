@@ -124,3 +124,17 @@ def test_an_entry_s_multipliers_apply_only_under_its_own_measure(library,
         pred = walk.build(load_config(_config(tmp_path, "t", **changes)), tmp_path / "o",
                           log=None)
         assert entry.multipliers_apply(pred) is applies, changes
+
+
+def test_a_walk_whose_measure_is_named_by_its_kind_records_no_joint_weights(
+        library, tmp_path: Path) -> None:
+    """``measure: effort`` (the kind alone, the schema's default form) is summarized, with no
+    per-DOF weights, and the entry's multipliers do not go to it (another measure)."""
+    lib, _ = library
+    (entry,) = gait_library.entries(lib)
+    cfg = load_config(_config(tmp_path, "kind", measure="effort"))
+    pred = walk.build(cfg, tmp_path / "p", log=None)
+    assert entry.multipliers_apply(pred) is False
+    step = walk.run(cfg, tmp_path / "out", log=None, cold=True, plots=False)
+    assert step.converged, step.status
+    assert step.summary["joint_weights"] == {}
