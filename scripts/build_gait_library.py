@@ -174,6 +174,13 @@ def polish(name: str, config: Path, dest: Path) -> dict[str, object]:
     return row
 
 
+def best_so_far(runs: dict[str, tuple[float, Path]], dest: Path) -> Solution | None:
+    """The lowest converged solve of this build, else the current entry, else None."""
+    if runs:
+        return Solution.load(min(runs.values())[1])
+    return Solution.load(dest) if (dest / "solution.npz").is_file() else None
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--only", choices=sorted(GAITS))
@@ -226,16 +233,10 @@ def main(argv: list[str] | None = None) -> int:
                 elif start == "level-first":
                     step, out = level_first(config, out)
                     record(start, step, out, t0)
-                elif start == "via-stride":
-                    base = (Solution.load(min(runs.values())[1]) if runs
-                            else Solution.load(dest) if (dest / "solution.npz").is_file()
-                            else None)
-                    if base is not None:
-                        record(start, via_stride(config, base, out), out, t0)
+                elif start == "via-stride" and (base := best_so_far(runs, dest)) is not None:
+                    record(start, via_stride(config, base, out), out, t0)
                 elif start in ("arms-down", "pelvis-held") and (
-                        runs or (dest / "solution.npz").is_file()):
-                    base = (Solution.load(min(runs.values())[1]) if runs
-                            else Solution.load(dest))
+                        base := best_so_far(runs, dest)) is not None:
                     held = warm(config, base, Path(tmp) / "held",
                                 ARMS_DOWN if start == "arms-down" else PELVIS_HELD)
                     print(f"[{start}] held: {held.status}, {held.iterations} it, objective "

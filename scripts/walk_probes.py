@@ -444,17 +444,18 @@ def yaw_momentum(folder: Path) -> dict[str, object]:
     return out
 
 
-#: the arm DOF of human55 (each side), whose effort arm-weights prices
-ARM_DOF = ("clavicle_elevation", "clavicle_protraction", "shoulder_flexion",
-           "shoulder_abduction", "shoulder_rotation", "elbow_flexion", "elbow_pronation",
-           "wrist_flexion", "wrist_deviation")
+#: human55's arm groups (each side), whose effort arm-weights prices
+ARM_GROUPS = ("clavicle", "shoulder", "elbow", "wrist")
 
 
 def arms_priced(weight: float) -> dict[str, object]:
     """The key that weights every arm DOF's effort by ``weight``, the config's own joint
     weights (the spine's) kept."""
+    from predyn.skeleton.human55 import HUMAN55_DOF_GROUPS
+
     shipped = read_yaml(WALK)["measure"].get("joint_weights") or {}
-    arms = {f"{side}_{dof}": weight for side in ("left", "right") for dof in ARM_DOF}
+    arms = {dof: weight for side in ("left", "right") for group in ARM_GROUPS
+            for dof in HUMAN55_DOF_GROUPS[f"{side}_{group}"]}
     return {"measure.joint_weights": {**shipped, **arms}}
 
 
@@ -517,13 +518,20 @@ def vgrf_maxima_at(folder: Path) -> list[int]:
     return [round(float(p[i])) for i in force_peaks(v, PEAK_PROMINENCE_BW)]
 
 
-def force_rate(out: Path) -> dict[str, object]:
+def with_vgrf_maxima(out: Path, key: str, values: tuple[float, ...],
+                     label: str) -> dict[str, object]:
+    """``configs/walk.yaml`` with ``key`` at each value, its figures and its GRF maxima."""
     rows = {}
-    for tc in FORCE_RATE_TIME_CONSTANTS:
-        row = predict(WALK, out / f"tc{tc:g}", {"contact.force_time_constant": tc})
-        rows[f"force time constant {tc:g} s"] = row | {
-            "vgrf_maxima_at_pct": vgrf_maxima_at(out / f"tc{tc:g}")}
+    for value in values:
+        folder = out / f"{key.rsplit('.', 1)[-1]}_{value:g}"
+        rows[label.format(value)] = (predict(WALK, folder, {key: value})
+                                     | {"vgrf_maxima_at_pct": vgrf_maxima_at(folder)})
     return rows
+
+
+def force_rate(out: Path) -> dict[str, object]:
+    return with_vgrf_maxima(out, "contact.force_time_constant", FORCE_RATE_TIME_CONSTANTS,
+                            "force time constant {:g} s")
 
 
 #: heel-off's fractions of the cycle (the shipped schedule's is 0.31, Perry)
@@ -531,12 +539,8 @@ HEEL_OFF_FRACTIONS = (0.26, 0.36, 0.41)
 
 
 def heel_off(out: Path) -> dict[str, object]:
-    rows = {}
-    for ho in HEEL_OFF_FRACTIONS:
-        row = predict(WALK, out / f"ho{ho:g}", {"contact.schedule.heel_off": ho})
-        rows[f"heel off at {ho:g}"] = row | {"vgrf_maxima_at_pct": vgrf_maxima_at(
-            out / f"ho{ho:g}")}
-    return rows
+    return with_vgrf_maxima(out, "contact.schedule.heel_off", HEEL_OFF_FRACTIONS,
+                            "heel off at {:g}")
 
 
 #: probes that read walk folders (how many) instead of solving from the shipped config

@@ -14,7 +14,9 @@ import numpy as np
 import pytest
 
 from predyn.config import load_config
+from predyn.skeleton.human55 import HUMAN55_DOF_GROUPS
 from predyn.task.constraints.body_clearance import BodyClearance
+from predyn.task.measures.excitation_square import ExcitationSquare
 from predyn.tasks.walk import run as walk
 from tests.conftest import (
     HUMAN55,
@@ -273,15 +275,12 @@ def test_the_spine_s_effort_is_counted_once(tmp_path: Path) -> None:
     limits = dict(zip(names, pred.problem.tau_limits, strict=True))
     measure = config_data(WALK55_CONFIG)["measure"]
     weights = measure["joint_weights"]
-    spine = [n for n in limits if n.split("_")[0] in ("l5s1", "l3l4", "t12l1", "t6t7")]
+    spine = HUMAN55_DOF_GROUPS["spine"]
     assert sorted(weights) == sorted(spine) and len(spine) == 12
     for name in spine:
         assert weights[name] == pytest.approx(limits[name] ** 2 / (4 * 300.0**2), abs=1e-4)
-    # a lateral moment M shared by the four levels costs (M / 300 N m)^2, as one joint would
-    bending = [limits[n] for n in spine if n.endswith("_bending")]
-    m = 50.0
-    assert sum(weights[f"{lv}_bending"] * (m / t) ** 2 for lv, t in
-               zip(("l5s1", "l3l4", "t12l1", "t6t7"), bending, strict=True)) == \
-        pytest.approx((m / 300.0) ** 2, rel=1e-3)
+    # and the NLP's effort carries them, weight 1 on every other actuated DOF
+    effort = next(m for _, m in pred.problem.measure.terms if isinstance(m, ExcitationSquare))
+    np.testing.assert_allclose(effort.weights, [weights.get(n, 1.0) for n in names])
     for name in WALKING_CONFIGS:
         assert config_data(WALK55_CONFIG.parent / f"{name}.yaml")["measure"] == measure, name
