@@ -11,16 +11,22 @@ without ``--cold``: the library start's NLP; with it, the sagittal stage's), and
 solving it times, at the NLP's start x0, CasADi's functions of that NLP as IPOPT gets them
 (``nlpsol(...).get_function``):
 
-* ``mx`` (the reference, as predyn solves): f and g kept MX (their mapped per-point functions
-  SX); CasADi builds the Jacobian of g by forward sweeps over the MX graph (its operations
-  and the forward directions of each function it calls are reported);
-* ``sx``: the same NLP with ``expand: True``: f and g expanded to SX before the Jacobian is
-  built (the block Hessian stays as predyn builds it);
+* ``mx`` (the reference, the previous version): f and g kept MX (their mapped per-point
+  functions SX); CasADi builds the Jacobian of g by forward sweeps over the MX graph (its
+  operations and the forward directions of each function it calls are reported);
+* ``sx``: the same NLP with ``expand: True``: f and g expanded to SX before CasADi builds
+  the Jacobian;
+* ``blocks`` (as predyn solves, ``transcription.block_jacobian``): the Jacobian assembled
+  from the per-point Jacobians of the mapped functions
+  (:mod:`predyn.transcription.point_blocks`);
 * ``compiled`` (``--compile``, slow: minutes): the SX Jacobian of g generated as C and
   compiled with gcc ``-O1`` (``predyn.dynamics.codegen``'s flags), loaded back.
 
+The Hessian is the NLP's block Hessian in every variant (``transcription.block_hessian``).
+
 Per variant: the set-up time (``nlpsol`` construction, i.e. what building the functions
-costs; for ``compiled`` the C generation and the compiler), and the wall time per call of
+costs; for ``blocks`` also building the assembled Jacobian, which the transcription does; for
+``compiled`` the C generation and the compiler), and the wall time per call of
 ``nlp_jac_g`` and ``nlp_hess_l`` (mean of ``--repeat`` calls after one warm-up call), with
 the ratio against ``mx``. Prints a table and, last, one JSON line.
 """
@@ -124,21 +130,29 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeat", type=int, default=20)
     ap.add_argument("--compile", action="store_true", help="also the compiled Jacobian (slow)")
     args = ap.parse_args(argv)
+    from predyn.transcription import point_blocks
+
     nlp, solver = first_nlp(args.config, args.nodes, args.cold)
     x0 = np.asarray(nlp.x0, float)
     lam_g = np.ones(nlp.g.shape[0])
     rows: dict[str, dict[str, float]] = {}
     jacobians: dict[str, ca.DM] = {}
     jac_sx = None
-    for name, expand in (("mx", False), ("sx", True)):
-        s, setup = nlpsol_of(nlp, solver, expand)
+    casadi_jacobian = dataclasses.replace(nlp, info={**nlp.info, "jac_g": None})
+    for name, variant, expand in (("mx", casadi_jacobian, False), ("sx", casadi_jacobian, True),
+                                  ("blocks", nlp, False)):
+        s, setup = nlpsol_of(variant, solver, expand)
+        if name == "blocks":  # built with the NLP: its set-up is that of the function
+            t0 = time.perf_counter()
+            point_blocks.jacobian_function(nlp.x, nlp.g)
+            setup += time.perf_counter() - t0
         jac, hess = s.get_function("nlp_jac_g"), s.get_function("nlp_hess_l")
         rows[name] = {"setup_s": setup, "jac_g_s": per_call(jac, [x0, []], args.repeat),
                       "hess_l_s": per_call(hess, [x0, [], 1.0, lam_g], args.repeat)}
         jacobians[name] = ca.DM(jac(x0, [])[1])  # (outputs: g, then its Jacobian)
-        if expand:
+        if name == "sx":
             jac_sx = jac
-        else:
+        elif name == "mx":
             sweep = sweep_of(jac)
     if args.compile:
         with tempfile.TemporaryDirectory() as tmp:

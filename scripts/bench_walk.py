@@ -55,7 +55,9 @@ for the ratio); ``distal-stiffness=K`` gives the forearm, wrist and head DOF
 (``DISTAL_DOFS``, damping only) a linear spring of K N m/rad about 0; ``expand`` solves
 with f and g expanded to SX (``IpoptSolver(expand=True)``; predyn keeps them MX with the
 block Hessian, which stays MX here too): cheaper Jacobian calls against a longer set-up
-(``scripts/bench_nlp_functions.py`` times the two apart).
+(``scripts/bench_nlp_functions.py`` times the two apart); ``casadi-jacobian`` is the previous
+version's Jacobian of the constraints, CasADi's sweep of the MX graph instead of the one
+assembled from per-point Jacobians (``transcription.block_jacobian``).
 
 Ratios against a reference of the same run: ``library`` / ``cold`` and ``+mult`` / ``-mult``
 (iterations and wall). Prints a table and, last, one JSON line with every figure.
@@ -176,7 +178,7 @@ def child(spec: dict) -> dict:
 
 #: ``--probe`` names (docs/walking.md, Speed: tried and not kept)
 PROBES = ("degenerate-hessian", "stretched-multipliers", "fine-multipliers", "free-anchors",
-          "distal-stiffness", "expand")
+          "distal-stiffness", "expand", "casadi-jacobian")
 #: ``distal-stiffness``'s DOF: the nearly flat directions of the reduced Hessian at the
 #: library entry (``scripts/curvature_walk.py --at library``): forearm, wrist and head,
 #: which have damping only
@@ -235,6 +237,7 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
         def solve(self, nlp, lam_x0=None, lam_g0=None):  # noqa: ANN001, ANN202
             free = ca.MX.sym("free", 1)  # enters nothing: the KKT matrix is singular at dw = 0
             info = dict(nlp.info)
+            info.pop("jac_g", None)  # of the narrower x: CasADi's own for the wider one
             hess = info.get("hess_lag")
             if hess is not None:
                 x = ca.MX.sym("x", nlp.x.shape[0] + 1)
@@ -285,9 +288,19 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
 
         def expanded(self, nlp, lam_x0=None, lam_g0=None):  # noqa: ANN001, ANN202
             # f and g (and CasADi's Jacobian of g) as SX; the block Hessian stays MX
+            nlp = dataclasses.replace(nlp, info={**nlp.info, "jac_g": None})
             return plain_expanded(dataclasses.replace(self, expand=True), nlp, lam_x0, lam_g0)
 
         solver_cls.solve = expanded
+    elif name == "casadi-jacobian":
+        plain_jacobian = solver_cls.solve
+
+        def casadi_jacobian(self, nlp, lam_x0=None, lam_g0=None):  # noqa: ANN001, ANN202
+            # the previous version's Jacobian: CasADi's forward sweeps of the MX graph
+            nlp = dataclasses.replace(nlp, info={**nlp.info, "jac_g": None})
+            return plain_jacobian(self, nlp, lam_x0, lam_g0)
+
+        solver_cls.solve = casadi_jacobian
     else:
         raise ValueError(f"--probe: expected one of {PROBES}, got {probe!r}")
 

@@ -1,4 +1,5 @@
-"""scripts/bench_nlp_functions.py: the NLP's Jacobian timed as IPOPT gets it, MX and SX."""
+"""scripts/bench_nlp_functions.py: the NLP's Jacobian timed as IPOPT gets it: CasADi's MX
+and SX, and assembled from per-point blocks."""
 
 from __future__ import annotations
 
@@ -27,10 +28,11 @@ def test_both_variants_time_the_same_jacobian_of_the_walk_s_first_nlp(tmp_path, 
     assert _bench().main([str(config), "--repeat", "1"]) == 0
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert out["n_variables"] > 0 and out["n_constraints"] > 0
-    assert set(out["variants"]) == {"mx", "sx"}
+    assert set(out["variants"]) == {"mx", "sx", "blocks"}
     for row in out["variants"].values():
         assert row["setup_s"] > 0 and row["jac_g_s"] > 0 and row["hess_l_s"] > 0
-        # the expanded NLP's Jacobian is the same matrix, not just as fast
+        # the expanded NLP's and the assembled Jacobians are the same matrix, not just
+        # faster
         assert row["jac_g_max_abs_diff_vs_mx"] < 1e-8
     # the ratios are of the timed calls, against MX's
     mx = out["variants"]["mx"]["jac_g_s"]

@@ -53,9 +53,20 @@ def test_nlp_is_well_posed(tmp_path: Path) -> None:
     free = np.flatnonzero(nlp.lbx < nlp.ubx)
     J = ca.Function("J", [nlp.x], [ca.jacobian(nlp.g, nlp.x)])
     x = nlp.x0 + 0.01 * np.random.default_rng(0).normal(size=nlp.x0.size)
-    A = np.asarray(J(x).full())[eq][:, free]
+    J_ref = np.asarray(J(x).full())
+    A = J_ref[eq][:, free]
     sv = np.linalg.svd(A, compute_uv=False)
     assert sv[-1] > 1e-9 * sv[0]
+    # the Jacobian and Hessian IPOPT gets, assembled from per-point blocks (the RNEA's
+    # analytical derivatives, the pelvis quaternion's by AD), are CasADi's to rounding
+    J_blocks = nlp.info["jac_g"](x, np.zeros(0))[1].full()
+    assert np.max(np.abs(J_blocks - J_ref)) <= 1e-11 * np.max(np.abs(J_ref))
+    lam = np.random.default_rng(1).normal(size=nlp.g.shape[0])
+    lf, lg = ca.MX.sym("lf"), ca.MX.sym("lg", nlp.g.shape[0])
+    H_ref = ca.Function("H", [nlp.x, lf, lg], [ca.triu(ca.hessian(
+        lf * nlp.f + ca.dot(lg, nlp.g), nlp.x)[0])])(x, 0.7, lam).full()
+    H_blocks = nlp.info["hess_lag"](x, np.zeros(0), 0.7, lam).full()
+    assert np.max(np.abs(H_blocks - H_ref)) <= 1e-10 * np.max(np.abs(H_ref))
     # and no free unknown enters nothing (a singular KKT matrix at every iterate)
     assert unused_free_unknowns(nlp) == []
     # the lateral force row, ~0 in the guess, is scaled by the body weight, not by 1 N

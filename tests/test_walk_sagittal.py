@@ -207,15 +207,17 @@ def test_bad_input_exits_2(tmp_path: Path, override: dict, key: str) -> None:
     assert str(path) in lines[0] and key in lines[0]
 
 
-def test_block_hessian_equals_casadi_hessian(tmp_path: Path) -> None:
-    """The assembled Hessian of the Lagrangian (block_hessian) is CasADi's, to rounding."""
+def test_block_derivatives_equal_casadis(tmp_path: Path) -> None:
+    """The Hessian of the Lagrangian and the Jacobian of the constraints assembled from
+    per-point blocks (block_hessian, block_jacobian) are CasADi's, to rounding (the
+    Jacobian's pattern is the analytical RNEA derivatives', not CasADi's: compared dense)."""
     import casadi as ca
 
     from predyn.transcription import HermiteSimpson
 
     pred = walk.build(load_config(_config(tmp_path, transcription={"nodes": 4})),
                       tmp_path / "out", log=None)
-    tr = HermiteSimpson(4, midpoint_controls="linear", block_hessian=True)
+    tr = HermiteSimpson(4, midpoint_controls="linear", block_hessian=True, block_jacobian=True)
     nlp = tr.transcribe(pred.problem, walk.kinematic_guess(pred))
     lf, lg = ca.MX.sym("lf"), ca.MX.sym("lg", nlp.g.shape[0])
     ref = ca.Function("h", [nlp.x, lf, lg],
@@ -226,6 +228,9 @@ def test_block_hessian_equals_casadi_hessian(tmp_path: Path) -> None:
     A = ref(x, 0.7, lam).full()
     B = nlp.info["hess_lag"](x, np.zeros(0), 0.7, lam).full()
     assert np.max(np.abs(A - B)) <= 1e-10 * np.max(np.abs(A))
+    J_ref = ca.Function("j", [nlp.x], [ca.jacobian(nlp.g, nlp.x)])(x)
+    J = nlp.info["jac_g"](x, np.zeros(0))[1].full()
+    assert np.max(np.abs(J - J_ref.full())) <= 1e-12 * np.max(np.abs(J_ref.full()))
 
 
 def test_linear_midpoints_are_node_means_except_where_bounds_fix_them(tmp_path: Path) -> None:

@@ -197,12 +197,15 @@ class IpoptSolver:
     def nlpsol(self, nlp: NLP, ipopt: dict[str, object],
                callback: ca.Callback | None = None) -> ca.Function:
         """CasADi's IPOPT solver of ``nlp`` with the IPOPT options ``ipopt``: f and g
-        expanded to SX as :attr:`expand` says, and with the exact Hessian the NLP's own
-        structured Hessian of the Lagrangian when it has one."""
+        expanded to SX as :attr:`expand` says, with the NLP's own structured Jacobian of the
+        constraints and (with the exact Hessian) Hessian of the Lagrangian when it has them."""
         expand = nlp.expandable if self.expand is None else self.expand
         opts: dict[str, object] = {"ipopt": ipopt, "print_time": False, "expand": expand}
         if callback is not None:
             opts["iteration_callback"] = callback
+        jac_g = nlp.info.get("jac_g")
+        if jac_g is not None:
+            opts["jac_g"] = jac_g
         hess_lag = nlp.info.get("hess_lag")
         if hess_lag is not None and self.hessian == "exact":
             opts["hess_lag"] = hess_lag  # a structured Hessian of the Lagrangian

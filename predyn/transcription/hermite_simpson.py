@@ -27,6 +27,7 @@ import numpy as np
 from predyn.errors import ModelError
 from predyn.task.guess import GuessProvider
 from predyn.task.problem import Problem
+from predyn.transcription import point_blocks
 from predyn.transcription.base import NLP, SymbolicTrajectory, Transcription
 
 #: 3-point Gauss-Legendre rule on [0, 1]: (abscissa, weight).
@@ -327,11 +328,14 @@ class HermiteSimpson(Transcription):
             report the measure without this term (``summary["midpoint_smoothing"]``).
         torque_scale_floor: least scale of each torque (and its equation of motion) as a
             fraction of its limit (default 1e-3); see ``_Builder``.
-        block_hessian: give IPOPT the Hessian of the Lagrangian assembled from per-point
-            Hessians of lambda^T ID(q, v, a) (one SX function, mapped over the points) plus
-            CasADi's Hessian of everything else. Same matrix, much cheaper for a large model:
-            CasADi's own colouring of the whole NLP pushes ~3 nv directions through every
-            point's RNEA.
+        block_jacobian: give IPOPT the Jacobian of the constraints assembled from the
+            per-point Jacobians of the NLP's mapped functions (inverse dynamics, contact
+            forces, passive moments, frame positions; :mod:`predyn.transcription.
+            point_blocks`): the same matrix, with the same sparsity, at a fifth of the cost
+            of CasADi's sweep of the whole graph on the walks.
+        block_hessian: likewise the Hessian of the Lagrangian, from the per-point Hessians
+            of those functions weighted by their multipliers. The same matrix; CasADi's own
+            colouring of the whole NLP pushes ~3 nv directions through every point's RNEA.
         scale_guess: where the scales of the unknowns come from (default: the start of
             each solve). The torque scales set the objective's nominal (and a weighted sum's
             term nominals) and the midpoint smoothing's weights, so they change the optimum,
@@ -341,7 +345,8 @@ class HermiteSimpson(Transcription):
     """
 
     def __init__(self, nodes: int = 40, scaling: bool = True, midpoint_controls: str = "free",
-                 block_hessian: bool = False, midpoint_smoothing: float = 0.0,
+                 block_hessian: bool = False, block_jacobian: bool = False,
+                 midpoint_smoothing: float = 0.0,
                  torque_scale_floor: float = 1e-3,
                  scale_guess: GuessProvider | None = None):
         if nodes < 1:
@@ -353,6 +358,7 @@ class HermiteSimpson(Transcription):
         self.scaling = scaling
         self.midpoint_controls = midpoint_controls
         self.block_hessian = block_hessian
+        self.block_jacobian = block_jacobian
         if midpoint_smoothing < 0:
             raise ValueError(f"midpoint_smoothing must be >= 0, got {midpoint_smoothing}")
         self.midpoint_smoothing = float(midpoint_smoothing)
@@ -415,7 +421,6 @@ class HermiteSimpson(Transcription):
             tau_full = tau_full + element.generalized_force(traj, traj.controls[element.name])
         idf = problem.dynamics.map(M)
         eom = idf(traj.q, traj.v, traj.a) - tau_full
-        eom_rest = -tau_full  # the EOM without the inverse dynamics (see block_hessian)
         eom_scale = self._eom_scale(problem, traj) if self.scaling else np.ones(traj.nv)
         traj.add_constraint("dynamics", eom / ca.DM(np.repeat(eom_scale[:, None], M, axis=1)),
                             lower=0.0, upper=0.0)
@@ -482,18 +487,15 @@ class HermiteSimpson(Transcription):
             out["t"] = mesh_c + mesh_d * T
             return out
 
-        hess_lag = None
-        if self.block_hessian and traj._cons and traj._cons[0][0] == "dynamics":
-            eom_div = ca.DM(np.repeat(eom_scale[:, None], M, axis=1))
-            g_rest = ca.vertcat(ca.vec(eom_rest / eom_div), *[c[1] for c in traj._cons[1:]])
-            hess_lag = self._hessian_function(problem, traj, x, f, g_rest, offsets, xscale,
-                                              eom_scale, groups["dynamics"])
+        hess_lag = point_blocks.hessian_function(x, f, g) if self.block_hessian else None
+        jac_g = point_blocks.jacobian_function(x, g) if self.block_jacobian else None
         expandable = not any(problem.dynamics.is_a(kind) for kind in ("External",))
         return NLP(x=x, f=f, g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, x0=x0,
                    constraint_groups=groups, unpack=unpack, expandable=expandable,
                    info={"nodes": N, "points": M, "n_variables": int(x.shape[0]),
                          "n_constraints": int(g.shape[0]), "objective_nominal": nominal,
                          "eom_scale_flat": np.tile(eom_scale, M), "hess_lag": hess_lag,
+                         "jac_g": jac_g,
                          "regularization": None if smoothing is None else ca.Function(
                              "midpoint_smoothing", [x], [self.midpoint_smoothing * smoothing])})
 
@@ -511,47 +513,6 @@ class HermiteSimpson(Transcription):
                 np.repeat(np.asarray(sc, float)[:, None], traj.N, axis=1))
             total = total + ca.mtimes(ca.sum1(dev**2), traj.h.T)
         return total / T
-
-    @staticmethod
-    def _hessian_function(problem: Problem, traj: _Builder, x: ca.MX, f: ca.MX, g_rest: ca.MX,
-                          offsets: dict, xscale: np.ndarray, eom_scale: np.ndarray,
-                          dyn: slice) -> ca.Function:
-        """hess_lag(x, p, lam_f, lam_g) -> triu(H), assembled by blocks (see ``block_hessian``).
-
-        H = hess(lam_f f + lam_g^T g_rest) + sum_j P_j^T D_j H_j D_j P_j, where H_j is the
-        Hessian of (lam_j / s)^T ID(q_j, v_j, a_j) in physical units, D_j the variable scales
-        of (q_j, v_j, a_j) and P_j their positions in x.
-        """
-        sk = problem.skeleton
-        nq, nv, M = sk.nq, sk.nv, traj.n_points
-        zq, zv, za = ca.SX.sym("q", nq), ca.SX.sym("v", nv), ca.SX.sym("a", nv)
-        lam = ca.SX.sym("lam", nv)
-        z = ca.vertcat(zq, zv, za)
-        Hz = ca.hessian(ca.dot(lam, problem.dynamics(zq, zv, za)), z)[0]
-        hfun = ca.Function("id_hessian", [z, lam], [Hz])
-        nz = nq + 2 * nv
-        lam_f = ca.MX.sym("lam_f")
-        lam_g = ca.MX.sym("lam_g", g_rest.shape[0])
-        p = ca.MX.sym("p", 0)
-        H_rest = ca.hessian(lam_f * f + ca.dot(lam_g, g_rest), x)[0]
-        Z = ca.vertcat(traj.q, traj.v, traj.a)
-        LAM = ca.reshape(lam_g[dyn], nv, M) / ca.DM(np.repeat(eom_scale[:, None], M, axis=1))
-        blocks = ca.horzsplit(hfun.map(M)(Z, LAM), nz)
-        rows, scale = [], []
-        for j in range(M):
-            for name, n in (("q", nq), ("v", nv), ("a", nv)):
-                start, _ = offsets[name]
-                idx = start + j * n + np.arange(n)
-                rows.extend(idx.tolist())
-                scale.extend(xscale[idx].tolist())
-        nx = x.shape[0]
-        P = ca.DM(ca.Sparsity.triplet(nx, nz * M, rows, list(range(nz * M))),
-                  np.ones(nz * M))
-        D = ca.DM(ca.Sparsity.diag(nz * M), np.asarray(scale))
-        B = ca.diagcat(*blocks)
-        H = H_rest + ca.mtimes(ca.mtimes(P, ca.mtimes(ca.mtimes(D, B), D)), P.T)
-        return ca.Function("hess_lag", [x, p, lam_f, lam_g], [ca.triu(H)],
-                           ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
 
     @staticmethod
     def _eom_scale(problem: Problem, traj: _Builder) -> np.ndarray:

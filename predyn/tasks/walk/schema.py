@@ -164,8 +164,11 @@ class WalkTranscriptionConfig(TranscriptionConfigBase):
     #: weight of the penalty on free midpoint controls leaving the mean of their nodes
     #: (HermiteSimpson's midpoint_smoothing; 0: off)
     midpoint_smoothing: Weight = 1.0
-    #: assemble the exact Hessian from per-point inverse-dynamics Hessians (see HermiteSimpson)
+    #: assemble the exact Hessian and the constraints' Jacobian from the per-point ones of the
+    #: inverse dynamics, contact forces, passive moments and frame positions (the same
+    #: matrices, cheaper; see HermiteSimpson)
     block_hessian: Flag = True
+    block_jacobian: Flag = True
     #: least scale of each torque and its equation-of-motion row, as a fraction of the
     #: torque limit (HermiteSimpson's torque_scale_floor)
     torque_scale_floor: Annotated[Real, Field(ge=1e-3, le=1.0)] = 1e-3

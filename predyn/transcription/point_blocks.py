@@ -1,0 +1,258 @@
+r"""Derivatives of an NLP assembled from the per-point derivatives of its mapped functions.
+
+A transcription evaluates each per-point function (inverse dynamics, contact forces, passive
+moments, frame positions) at all collocation points through one CasADi ``map`` of an SX
+function; the rest of the NLP is light (selections, scalings, sums, products). CasADi's own
+Jacobian of such an MX graph pushes as many forward directions through every mapped call as
+the colouring of the whole NLP needs (28-31 on the sagittal walk), and such a directional
+sweep of an SX function costs several times its Jacobian. Here each mapped call's outputs
+:math:`y_c = F_c(u_c(x))` are lifted out of the graph, :math:`g = G(x, y)`, and
+
+.. math::
+
+    \frac{dg}{dx} = G_x + G_y \, D \, U, \qquad D = \mathrm{blockdiag}_c(D_c),
+    \quad U = \frac{du}{dx},
+
+where :math:`D_c` holds the per-point Jacobians :math:`\partial F_c / \partial u` at the
+:math:`M` points on its diagonal (one SX function of the point, mapped) and :math:`G` and
+:math:`u` are the light graph, which CasADi differentiates. The Hessian of the Lagrangian
+:math:`\Lambda = \lambda_f f + \lambda_g^T g` likewise, with :math:`z = (x, y)`:
+
+.. math::
+
+    \nabla^2_x \Lambda = Z^T \Lambda_{zz} Z + U^T B U, \qquad Z = \begin{bmatrix} I \\ D U
+    \end{bmatrix},
+
+:math:`B` holding the per-point Hessians of :math:`\mu_c^T F_c(u)` with
+:math:`\mu_c = \partial \Lambda / \partial y_c` at each point. The second formula needs the
+call inputs :math:`u(x)` to be linear in :math:`x` (so that :math:`\nabla^2 u = 0`), which is
+checked. Both are the matrices CasADi computes, to rounding (tested). The per-point
+Jacobian is the function's own, so the inverse dynamics' analytical derivatives
+(:func:`predyn.dynamics.inverse_dynamics`) set its pattern; the per-point Hessian is CasADi's
+AD of the SX graph (the analytical Jacobian differentiated once more costs far more
+operations on human55: 17 times).
+
+Only calls of a ``map`` of one SX function with dense inputs are lifted (y holds each
+output's nonzeros); other calls stay in the light graph. A call whose inputs depend on
+another lifted call's outputs is not handled: the functions return None and CasADi's own
+derivatives are used.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+
+@dataclass
+class _Call:
+    """One lifted call ``outputs = function(*inputs)`` of a map of ``base`` over ``points``."""
+
+    function: ca.Function
+    base: ca.Function
+    points: int
+    inputs: list[ca.MX]
+    outputs: list[ca.MX]
+
+
+@dataclass
+class _Lifted:
+    """The graph with the calls' outputs replaced by one symbol ``y`` (their nonzeros
+    stacked)."""
+
+    calls: list[_Call]
+    x: ca.MX
+    y: ca.MX
+    exprs: list[ca.MX]      # the expressions as functions of (x, y)
+    u: ca.MX                # the calls' inputs, vec'd and stacked, as a function of x
+
+
+def _liftable(node: ca.MX) -> _Call | None:
+    f = node.which_function()
+    if not f.is_a("Map"):
+        return None
+    inner = f.find_functions()
+    if len(inner) != 1 or not inner[0].is_a("SXFunction"):
+        return None
+    base = inner[0]
+    if base.size2_in(0) == 0 or f.size2_in(0) % base.size2_in(0):
+        return None
+    points = f.size2_in(0) // base.size2_in(0)
+    for i in range(base.n_in()):  # no reduced inputs, all dense
+        if (f.size_in(i) != (base.size1_in(i), base.size2_in(i) * points)
+                or not base.sparsity_in(i).is_dense()):
+            return None
+    return _Call(f, base, points, [node.dep(i) for i in range(node.n_dep())],
+                 [node.get_output(i) for i in range(f.n_out())])
+
+
+def _lift(x: ca.MX, exprs: list[ca.MX]) -> _Lifted | None:
+    graph = ca.Function("graph", [x], exprs, {"allow_free": True})
+    calls = [c for k in range(graph.n_instructions()) if graph.instruction_id(k) == ca.OP_CALL
+             for c in [_liftable(graph.instruction_MX(k))] if c is not None]
+    if not calls:
+        return None
+    outputs = [o for c in calls for o in c.outputs]
+    sizes = [o.nnz() for o in outputs]
+    y = ca.MX.sym("y", int(sum(sizes)))
+    parts = ca.vertsplit(y, np.concatenate([[0], np.cumsum(sizes)]).astype(int).tolist())
+    shaped = [ca.MX(o.sparsity(), p) for p, o in zip(parts, outputs, strict=True)]
+    lifted = ca.graph_substitute(exprs, outputs, shaped)
+    u = ca.vertcat(*[ca.vec(i) for c in calls for i in c.inputs])
+    u = ca.graph_substitute([u], outputs, shaped)[0]
+    if ca.depends_on(u, y):
+        return None  # nested calls
+    return _Lifted(calls, x, y, lifted, u)
+
+
+def _block_diagonal(values: ca.MX, pattern: ca.Sparsity, rows: list[int], cols: list[int],
+                    points: int) -> ca.MX:
+    """The matrix whose point-j block is point j's ``pattern``-shaped block of ``values``.
+
+    ``values`` (R x C*M) holds the M per-point matrices side by side (a mapped function's
+    output); their rows fall into groups of ``rows`` sizes, their columns into groups of
+    ``cols`` sizes (the stacked outputs and inputs of the per-point function). The result is
+    ordered as the stacked vecs of the mapped function's outputs (rows) and inputs (columns):
+    group a's entry k at point j sits at offset_a M + k + n_a j.
+    """
+    M = points
+    r, c = (np.asarray(v, dtype=np.int64) for v in pattern.get_triplet())
+    nnz = r.size
+
+    def place(idx: np.ndarray, sizes: list[int]) -> np.ndarray:  # (M, nnz) global indices
+        edges = np.concatenate([[0], np.cumsum(sizes)])
+        group = np.searchsorted(edges, idx, side="right") - 1
+        n, off = np.asarray(sizes)[group], edges[group]
+        return off * M + (idx - off) + np.outer(np.arange(M), n)
+
+    gr, gc = place(r, rows).ravel(), place(c, cols).ravel()
+    src = (np.arange(nnz)[None, :] + nnz * np.arange(M)[:, None]).ravel()
+    sp, mapping = ca.Sparsity.triplet(int(sum(rows)) * M, int(sum(cols)) * M, gr.tolist(),
+                                      gc.tolist(), True)
+    order = np.empty(src.size, dtype=np.int64)
+    order[np.asarray(mapping, dtype=np.int64)] = src
+    return ca.MX(sp, values.nz[order.tolist()]) if src.size else ca.MX(sp)
+
+
+def _per_point(base: ca.Function) -> tuple[list[ca.SX], ca.SX, list[ca.SX], list[int],
+                                             list[int]]:
+    u = base.sx_in()
+    out = [ca.vec(o.nz[:]) for o in base.call(u)]  # each output's nonzeros, as y holds them
+    z = ca.vertcat(*[ca.vec(s) for s in u])
+    return u, z, out, [s.numel() for s in u], [o.numel() for o in out]
+
+
+def _jacobian_blocks(call: _Call, u_values: list[ca.MX]) -> ca.MX:
+    """D_c: the call's per-point Jacobians on the diagonal (stacked outputs x inputs).
+
+    The per-point Jacobian is the function's own (``base.jacobian()``): a custom one where
+    the function carries it (the inverse dynamics' analytical derivatives, 2-4 times fewer
+    operations than AD of the RNEA), else CasADi's AD of its SX graph.
+    """
+    base = call.base
+    u = base.sx_in()
+    n_in = [s.numel() for s in u]
+    blocks = base.jacobian().call([*u, *[ca.SX(*base.size_out(i))
+                                         for i in range(base.n_out())]])
+    rows, n_out = [], []
+    for i in range(base.n_out()):
+        J = ca.horzcat(*blocks[i * base.n_in():(i + 1) * base.n_in()])  # d vec(out_i) / dz
+        nz = base.sparsity_out(i).find()  # y holds the output's nonzeros only
+        rows.append(J[nz, :])
+        n_out.append(len(nz))
+    J = ca.vertcat(*rows)
+    jac = ca.Function(f"jac_{base.name()}", u, [J]).map(call.points)
+    return _block_diagonal(jac(*u_values), J.sparsity(), n_out, n_in, call.points)
+
+
+def _hessian_blocks(call: _Call, u_values: list[ca.MX], weights: ca.MX) -> ca.MX:
+    """B_c: the per-point Hessians of weights_j^T F(u_j) on the diagonal (inputs x inputs);
+    ``weights`` is the call's part of dLambda/dy (its outputs' vecs stacked)."""
+    u, z, out, n_in, n_out = _per_point(call.base)
+    w = ca.SX.sym("w", int(sum(n_out)))
+    H = ca.hessian(ca.dot(w, ca.vertcat(*out)), z)[0]
+    hess = ca.Function(f"hess_{call.base.name()}", [*u, w], [H]).map(call.points)
+    # dLambda/dy holds output a's point j at offset_a M + k + n_a j: per point, stacked
+    W = ca.vertcat(*[ca.reshape(p, n, call.points) for p, n in zip(
+        ca.vertsplit(weights, (np.concatenate([[0], np.cumsum(n_out)]) * call.points)
+                     .astype(int).tolist()), n_out, strict=True)])
+    return _block_diagonal(hess(*u_values, W), H.sparsity(), n_in, n_in, call.points)
+
+
+def _split_inputs(call: _Call, u: ca.MX) -> list[ca.MX]:
+    sizes = [i.numel() for i in call.inputs]
+    parts = ca.vertsplit(u, np.concatenate([[0], np.cumsum(sizes)]).astype(int).tolist())
+    return [ca.reshape(p, i.shape[0], i.shape[1]) for p, i in zip(parts, call.inputs,
+                                                                  strict=True)]
+
+
+def _evaluate(lifted: _Lifted, x: ca.MX) -> tuple[ca.MX, ca.MX, list[list[ca.MX]]]:
+    """At x: the calls' inputs u(x), the outputs y(x) and each call's inputs as matrices."""
+    u = ca.Function("inputs", [lifted.x], [lifted.u])(x)
+    per_call, pos, ys = [], 0, []
+    for call in lifted.calls:
+        n = sum(i.numel() for i in call.inputs)
+        vals = _split_inputs(call, u[pos:pos + n])
+        pos += n
+        per_call.append(vals)
+        ys.extend(ca.vec(o.nz[:]) for o in call.function.call(vals))
+    return u, ca.vertcat(*ys), per_call
+
+
+def _chain_jacobian(lifted: _Lifted, per_call: list[list[ca.MX]], du_dx: ca.MX) -> ca.MX:
+    """dy/dx = D U."""
+    D = ca.diagcat(*[_jacobian_blocks(c, v) for c, v in zip(lifted.calls, per_call,
+                                                           strict=True)])
+    return ca.mtimes(D, du_dx)
+
+
+def jacobian_function(x: ca.MX, g: ca.MX) -> ca.Function | None:
+    """``jac_g(x, p) -> (g, jac_g_x)`` assembled from the per-point Jacobians of g's mapped
+    calls (module docstring), as IPOPT's ``jac_g``; None when g has no call to lift."""
+    lifted = _lift(x, [g])
+    if lifted is None:
+        return None
+    light = ca.Function("light", [x, lifted.y], [lifted.exprs[0], lifted.u])
+    xs = ca.MX.sym("x", x.shape[0])
+    _, y, per_call = _evaluate(lifted, xs)
+    g_value, u_value = light(xs, y)
+    # light.jacobian(): inputs (x, y, g, u), outputs dg/dx, dg/dy, du/dx, du/dy
+    gx, gy, ux, _ = light.jacobian()(xs, y, g_value, u_value)
+    J = gx + ca.mtimes(gy, _chain_jacobian(lifted, per_call, ux))
+    return ca.Function("nlp_jac_g", [xs, ca.MX.sym("p", 0)], [g_value, J], ["x", "p"],
+                       ["g", "jac_g_x"])
+
+
+def hessian_function(x: ca.MX, f: ca.MX, g: ca.MX) -> ca.Function | None:
+    """``hess_lag(x, p, lam_f, lam_g) -> triu(H)`` assembled from the per-point Hessians of
+    the mapped calls of f and g (module docstring), as IPOPT's ``hess_lag``; None when there
+    is no call to lift or the calls' inputs are not linear in x."""
+    lifted = _lift(x, [f, g])
+    if lifted is None:
+        return None
+    du_dx = ca.jacobian(lifted.u, x)
+    if ca.depends_on(du_dx, x):
+        return None
+    nx, ny = x.shape[0], lifted.y.shape[0]
+    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.shape[0])
+    lagrangian = lam_f * lifted.exprs[0] + ca.dot(lam_g, lifted.exprs[1])
+    z = ca.MX.sym("z", nx + ny)
+    lag_z = ca.substitute([lagrangian], [x, lifted.y], [z[:nx], z[nx:]])[0]
+    H_zz, grad_z = ca.hessian(lag_z, z)
+    light = ca.Function("light_lagrangian", [z, lam_f, lam_g], [H_zz, grad_z[nx:]])
+    xs = ca.MX.sym("x", nx)
+    _, y, per_call = _evaluate(lifted, xs)
+    Hzz, mu = light(ca.vertcat(xs, y), lam_f, lam_g)
+    U = ca.Function("du_dx", [x], [du_dx])(xs)
+    Z = ca.vertcat(ca.MX(ca.DM.eye(nx)), _chain_jacobian(lifted, per_call, U))
+    pos, blocks = 0, []
+    for call, vals in zip(lifted.calls, per_call, strict=True):
+        n = sum(o.nnz() for o in call.outputs)
+        blocks.append(_hessian_blocks(call, vals, mu[pos:pos + n]))
+        pos += n
+    B = ca.diagcat(*blocks)
+    H = ca.mtimes(Z.T, ca.mtimes(Hzz, Z)) + ca.mtimes(U.T, ca.mtimes(B, U))
+    return ca.Function("hess_lag", [xs, ca.MX.sym("p", 0), lam_f, lam_g], [ca.triu(H)],
+                       ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])

@@ -1,0 +1,97 @@
+"""predyn.transcription.point_blocks: derivatives assembled from per-point blocks equal
+CasADi's own."""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from predyn.transcription import point_blocks
+
+M = 7  # points
+
+
+def _per_point_functions() -> tuple[ca.Function, ca.Function]:
+    """Two per-point SX functions: one with a sparse output and two outputs, one whose
+    output is a matrix (like frame positions)."""
+    q, f = ca.SX.sym("q", 3), ca.SX.sym("f", 2)
+    sparse = ca.SX(3, 1)
+    sparse[0] = ca.sin(q[0]) * f[0] + q[1] * q[2]
+    sparse[2] = ca.cos(q[2]) * f[1] ** 2
+    two = ca.Function("two", [q, f], [sparse, ca.exp(0.3 * q[1]) * f[0]])
+    frames = ca.Function("frames", [q], [ca.horzcat(ca.sin(q), q[0] * ca.cos(q) ** 2)])
+    return two, frames
+
+
+def _nlp(nested: bool = False, squared_input: bool = False) -> tuple[ca.MX, ca.MX, ca.MX]:
+    """x, f and g of a small NLP built like a transcription's: mapped calls on scaled
+    selections of x, then light nonlinear rows and a cost on the calls' outputs."""
+    two, frames = _per_point_functions()
+    x = ca.MX.sym("x", 5 * M + 1)
+    scale = ca.DM(np.linspace(0.5, 2.0, 3))
+    Q = ca.reshape(x[:3 * M], 3, M) * ca.repmat(scale, 1, M)
+    F = ca.reshape(x[3 * M:5 * M], 2, M)
+    if squared_input:
+        F = F ** 2
+    s, e = two.map(M)(Q, F)
+    P = frames.map(M)(s if nested else Q)  # (3, 2 M)
+    T = x[-1]
+    g = ca.vertcat(ca.vec(s) - ca.vec(Q) * T, ca.vec(e) * ca.sum1(F).T,
+                   ca.vec(P[:, ::2] - P[:, 1::2]), ca.sumsqr(x[:4]) - T ** 2)
+    f = ca.sumsqr(e) * T + ca.sum1(ca.vec(P) ** 3) + ca.sumsqr(F)
+    return x, f, g
+
+
+def _point(n: int, seed: int = 1) -> np.ndarray:
+    return np.random.default_rng(seed).normal(size=n)
+
+
+def test_jacobian_equals_casadi_with_its_sparsity() -> None:
+    x, _, g = _nlp()
+    jac = point_blocks.jacobian_function(x, g)
+    ref = ca.Function("ref", [x], [g, ca.jacobian(g, x)])
+    x0 = _point(x.shape[0])
+    g_ref, J_ref = ref(x0)
+    g_new, J_new = jac(x0, np.zeros(0))
+    assert np.allclose(g_new.full(), g_ref.full(), rtol=0, atol=1e-13)
+    assert J_new.sparsity() == J_ref.sparsity()
+    assert np.max(np.abs((J_new - J_ref).full())) <= 1e-12 * np.max(np.abs(J_ref.full()))
+
+
+def test_hessian_equals_casadi() -> None:
+    x, f, g = _nlp()
+    hess = point_blocks.hessian_function(x, f, g)
+    lf, lg = ca.MX.sym("lf"), ca.MX.sym("lg", g.shape[0])
+    ref = ca.Function("ref", [x, lf, lg],
+                      [ca.triu(ca.hessian(lf * f + ca.dot(lg, g), x)[0])])
+    x0, lam = _point(x.shape[0]), _point(g.shape[0], seed=2)
+    A = ref(x0, 0.7, lam).full()
+    B = hess(x0, np.zeros(0), 0.7, lam).full()
+    assert np.max(np.abs(A)) > 1.0  # the test point has curvature to compare
+    assert np.max(np.abs(A - B)) <= 1e-12 * np.max(np.abs(A))
+    assert np.allclose(B, np.triu(B))
+
+
+def test_calls_fed_by_calls_fall_back_to_casadi() -> None:
+    x, f, g = _nlp(nested=True)
+    assert point_blocks.jacobian_function(x, g) is None
+    assert point_blocks.hessian_function(x, f, g) is None
+
+
+def test_hessian_needs_inputs_linear_in_x() -> None:
+    """With u(x) nonlinear the formula would miss (dLambda/du) d2u/dx2: no Hessian, but the
+    Jacobian (chain rule only) still holds."""
+    x, f, g = _nlp(squared_input=True)
+    assert point_blocks.hessian_function(x, f, g) is None
+    jac = point_blocks.jacobian_function(x, g)
+    x0 = _point(x.shape[0])
+    J_ref = ca.Function("ref", [x], [ca.jacobian(g, x)])(x0).full()
+    assert np.max(np.abs(jac(x0, np.zeros(0))[1].full() - J_ref)) <= 1e-12 * np.max(
+        np.abs(J_ref))
+
+
+def test_no_mapped_call_no_function() -> None:
+    x = ca.MX.sym("x", 3)
+    g = ca.vertcat(ca.sin(x[0]) * x[1], x[2] ** 2)
+    assert point_blocks.jacobian_function(x, g) is None
+    assert point_blocks.hessian_function(x, ca.sumsqr(x), g) is None
