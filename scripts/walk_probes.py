@@ -39,6 +39,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # held up by a spring
     python scripts/walk_probes.py hip-rotation-spring [--out DIR]  # 55 DOF, the hips'
                                                                # rotation on a spring
+    python scripts/walk_probes.py spine-rotation-spring [--out DIR]  # 55 DOF, the trunk's
+                                                               # twist on its measured spring
     python scripts/walk_probes.py work-cost [--out DIR]        # 55 DOF, the power cost
                                                                # as metabolic-like work
     python scripts/walk_probes.py yaw-chain DIR                # pelvis, thorax and head
@@ -119,6 +121,13 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
 - ``hip-rotation-spring``: the same with ``HIP_ROTATION_SPRINGS`` N m/rad on both hips'
   rotation (hip rotators that resist being stretched from neutral; no published value):
   does the pelvis then turn less?
+- ``spine-rotation-spring``: the same on the four spine levels' axial rotation, with the
+  thoracolumbar spine's measured passive axial stiffness (``SPINE_ROTATION_SPRINGS``:
+  18.9 N m/rad for the whole spine, the mean of right and left of Kosmopoulos et al. 2012,
+  in vivo, 18 young adults; the four levels in series, each 4 x 18.9 N m/rad, the reference's
+  equal-split rule) and twice it: the walk's spine takes back the pelvis turn (+-17 deg)
+  against no moment within the sources' +-20 deg lumbar range; does the pelvis then turn
+  less?
 - ``work-cost``: ``configs/walk.yaml`` from the library with its power term priced as
   muscle work is, not squared: integral sum_i (4 P_i+ + 1.2 P_i-) dt of P = tau q' / P_ref
   (smoothed), scaled to equal the squared term at the shipped entry (``WORK_FACTOR``), and
@@ -545,20 +554,26 @@ def girdle_weights(out: Path) -> dict[str, object]:
 GIRDLE_SPRINGS = (100.0, 400.0)
 #: hip-rotation-spring: the same on both hips' rotation
 HIP_ROTATION_SPRINGS = (20.0, 80.0)
+#: spine-rotation-spring: per-level stiffnesses (N m/rad): the thoracolumbar spine's passive
+#: axial stiffness in vivo, (20.3 + 17.4) / 2 N m/rad (Kosmopoulos et al. 2012, Open Spine
+#: J 4:1-4), over its four levels in series (k x 4), and twice that
+SPINE_ROTATION_SPRINGS = (4 * 18.85, 8 * 18.85)
 
 
-def with_springs(out: Path, part: str, stiffnesses: tuple[float, ...],
+def with_springs(out: Path, part: str | tuple[str, ...], stiffnesses: tuple[float, ...],
                  label: str) -> dict[str, dict[str, object]]:
     """``configs/walk.yaml`` with a linear spring of each stiffness about 0 on every DOF
-    whose name contains ``part`` (on top of its passive element), in the equations of motion
-    and in the passive-moment cost as every passive element; its figures."""
+    whose name contains ``part`` (a tuple: the DOF of those names), on top of its passive
+    element, in the equations of motion and in the passive-moment cost as every passive
+    element; its figures."""
     from predyn.task import passive as passive_task
 
     plain = passive_module.human55_passive_joints
+    chosen = (lambda dof: dof in part) if isinstance(part, tuple) else (lambda dof: part in dof)
     rows = {}
     for k in stiffnesses:
         def sprung(*args, k=k, **kwargs):  # noqa: ANN002, ANN003, ANN202
-            return [dataclasses.replace(p, stiffness=k) if part in p.dof else p
+            return [dataclasses.replace(p, stiffness=k) if chosen(p.dof) else p
                     for p in plain(*args, **kwargs)]
 
         # where the walk and the force element call it (each imported it by name)
@@ -578,6 +593,11 @@ def girdle_spring(out: Path) -> dict[str, object]:
 def hip_rotation_spring(out: Path) -> dict[str, object]:
     return with_springs(out, "_hip_rotation", HIP_ROTATION_SPRINGS,
                         "hip rotation spring {:g} N m/rad")
+
+
+def spine_rotation_spring(out: Path) -> dict[str, object]:
+    return with_springs(out, SPINE_ROTATIONS, SPINE_ROTATION_SPRINGS,
+                        "spine rotation spring {:.1f} N m/rad per level")
 
 
 #: work-cost: the metabolic-like work's weights on positive and negative power (the
@@ -733,6 +753,7 @@ SOLVE_PROBES = {"ankle-bound": ankle_bound, "hip-rotation": hip_rotation,
                 "force-rate": force_rate, "shoulder-bound": shoulder_bound,
                 "heel-off": heel_off, "girdle-weights": girdle_weights,
                 "girdle-spring": girdle_spring, "hip-rotation-spring": hip_rotation_spring,
+                "spine-rotation-spring": spine_rotation_spring,
                 "work-cost": work_cost}
 #: probes that read walk folders instead: how many, and the probe
 FOLDER_PROBES = {"free-moment": (1, free_moment), "yaw-momentum": (1, yaw_momentum),

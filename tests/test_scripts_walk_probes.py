@@ -86,3 +86,29 @@ def test_yaw_chain_sums_the_axial_rotations(tmp_path: Path) -> None:
         assert rows[still]["range_deg"] == 0.0
     for carried in ("thorax", "head"):
         assert rows[carried] == rows["pelvis"]
+
+
+def test_springs_go_on_the_named_dof_only(tmp_path: Path, monkeypatch) -> None:
+    """with_springs: a tuple names the DOF exactly (the spine levels' rotations, not the
+    hips' or the pelvis'), a string matches part of a name; the springs are in place while
+    the walk is predicted and gone after."""
+    from predyn.skeleton.human55 import human55_dofs
+    from predyn.task import passive as passive_task
+
+    probes = _walk_probes()
+    dofs = [d.name for d in human55_dofs()]
+    seen: dict[str, dict[str, float]] = {}
+
+    def fake_predict(config, out, changes):  # noqa: ANN001, ANN202
+        joints = passive_task.human55_passive_joints(dofs)
+        seen[out.name] = {p.dof: p.stiffness for p in joints}
+        return {}
+
+    monkeypatch.setattr(probes, "predict", fake_predict)
+    probes.with_springs(tmp_path, probes.SPINE_ROTATIONS, (75.0,), "{:g}")
+    sprung = {d for d, k in seen["k75"].items() if k == 75.0}
+    assert sprung == set(probes.SPINE_ROTATIONS) and len(sprung) == 4
+    probes.with_springs(tmp_path, "_hip_rotation", (20.0,), "{:g}")
+    assert {d for d, k in seen["k20"].items() if k == 20.0} == {"left_hip_rotation",
+                                                                  "right_hip_rotation"}
+    assert all(p.stiffness != 75.0 for p in passive_task.human55_passive_joints(dofs))
