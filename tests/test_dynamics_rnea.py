@@ -207,6 +207,20 @@ def test_armature_is_added_like_pinocchio():
         _close(_dense(J(q, v, a, 0)[2]), da)
 
 
+def test_a_model_s_function_is_built_once_per_content():
+    """The same model content (and options) gives the same Function; a model that differs
+    (an armature changed in place) and other options give their own, right for that model."""
+    model = pin.Model(_model("joint_zoo"))
+    f = inverse_dynamics(model, backend="predyn")
+    assert inverse_dynamics(pin.Model(model), backend="predyn") is f
+    assert inverse_dynamics(model, jacobian="ad", backend="predyn") is not f
+    model.armature = np.linspace(0.1, 1.0, model.nv)
+    g = inverse_dynamics(model, backend="predyn")
+    assert g is not f
+    q, v, a, _, _ = random_state(model, np.random.default_rng(3))
+    _close(_dense(g(q, v, a)).ravel(), pin.rnea(model, model.createData(), q, v, a))
+
+
 def test_graph_is_small():
     """The structure folds: talos' tau stays near 150 operations per DOF, and the analytical
     Jacobian is several times smaller than CasADi's AD of the same graph."""

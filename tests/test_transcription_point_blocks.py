@@ -95,3 +95,25 @@ def test_no_mapped_call_no_function() -> None:
     g = ca.vertcat(ca.sin(x[0]) * x[1], x[2] ** 2)
     assert point_blocks.jacobian_function(x, g) is None
     assert point_blocks.hessian_function(x, ca.sumsqr(x), g) is None
+
+
+def test_per_point_derivatives_are_built_once_per_function() -> None:
+    """Two NLPs over the same per-point functions (a mesh refinement, a sweep's points)
+    share the per-point Jacobians and Hessians; both NLPs' derivatives stay right."""
+    two, frames = _per_point_functions()
+    for points in (3, 5):
+        x = ca.MX.sym("x", 5 * points)
+        Q = ca.reshape(x[:3 * points], 3, points)
+        F = ca.reshape(x[3 * points:], 2, points)
+        s, e = two.map(points)(Q, F)
+        g = ca.vertcat(ca.vec(s), ca.vec(e) ** 2, ca.vec(frames.map(points)(Q)))
+        jac = point_blocks.jacobian_function(x, g)
+        hess = point_blocks.hessian_function(x, ca.sumsqr(e), g)
+        x0 = _point(x.shape[0])
+        J_ref = ca.Function("ref", [x], [ca.jacobian(g, x)])(x0).full()
+        assert np.max(np.abs(jac(x0, np.zeros(0))[1].full() - J_ref)) <= 1e-12 * np.max(
+            np.abs(J_ref))
+        assert hess is not None
+    built = [k for k, v in point_blocks._BUILT.items() if v.base.name() in ("two", "frames")
+             and hash(v.base) in (hash(two), hash(frames))]
+    assert sorted(kind for kind, _ in built) == ["hessian", "hessian", "jacobian", "jacobian"]

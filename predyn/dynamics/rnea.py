@@ -20,6 +20,8 @@ constant zeros fold while the graph is built.
 
 from __future__ import annotations
 
+import hashlib
+from collections import OrderedDict
 from typing import Literal
 
 import casadi as ca
@@ -31,6 +33,11 @@ from predyn.dynamics.spatial import Force, Inertia, Motion, const
 from predyn.dynamics.tree import Link, kinematic_tree
 
 FUNCTION_NAME = "inverse_dynamics"
+
+#: inverse-dynamics Functions built in this process, by model content and options (most
+#: recent last); a sweep's or an identification's repeated builds of one model reuse them
+_BUILT: OrderedDict[tuple, ca.Function] = OrderedDict()
+_BUILT_MAX = 8
 
 
 def rnea_expression(model: pin.Model, q: ca.SX, v: ca.SX, a: ca.SX,
@@ -98,10 +105,27 @@ def inverse_dynamics(model: pin.Model, *, with_fext: bool = False, backend: Back
     leaves CasADi's AD everywhere.
 
     Unsupported joints raise :class:`predyn.errors.UnsupportedJointError`.
+
+    The Function of a model is built once per process (0.4 s for human55) and reused for
+    a model of the same content (Pinocchio's serialization of it) and the same options, so
+    that the task's and its derivatives' per-point functions
+    (:mod:`predyn.transcription.point_blocks`) are reused too.
     """
     if jacobian not in ("analytic", "ad"):
         raise ValueError(f"jacobian must be 'analytic' or 'ad', got {jacobian!r}")
     chosen = resolve_backend(backend)
+    key = (hashlib.sha1(model.saveToString().encode()).hexdigest(), with_fext, chosen, jacobian)
+    if key in _BUILT:
+        _BUILT.move_to_end(key)
+        return _BUILT[key]
+    f = _build(model, with_fext, chosen, jacobian)
+    _BUILT[key] = f
+    if len(_BUILT) > _BUILT_MAX:
+        _BUILT.popitem(last=False)
+    return f
+
+
+def _build(model: pin.Model, with_fext: bool, chosen: str, jacobian: str) -> ca.Function:
     q = ca.SX.sym("q", model.nq)
     v = ca.SX.sym("v", model.nv)
     a = ca.SX.sym("a", model.nv)

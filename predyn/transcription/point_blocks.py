@@ -40,6 +40,7 @@ derivatives are used.
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import casadi as ca
@@ -136,24 +137,44 @@ def _block_diagonal(values: ca.MX, pattern: ca.Sparsity, rows: list[int], cols: 
     return ca.MX(sp, values.nz[order.tolist()]) if src.size else ca.MX(sp)
 
 
-def _per_point(base: ca.Function) -> tuple[list[ca.SX], ca.SX, list[ca.SX], list[int],
-                                             list[int]]:
-    u = base.sx_in()
-    out = [ca.vec(o.nz[:]) for o in base.call(u)]  # each output's nonzeros, as y holds them
-    z = ca.vertcat(*[ca.vec(s) for s in u])
-    return u, z, out, [s.numel() for s in u], [o.numel() for o in out]
+@dataclass(frozen=True)
+class _PerPoint:
+    """A per-point derivative of ``base``: ``function`` (SX, of one point) and the sparsity
+    of its output, whose rows and columns fall into groups of ``rows`` and ``cols`` sizes."""
+
+    base: ca.Function  # held, so that the cache's key (its address) stays its own
+    function: ca.Function
+    pattern: ca.Sparsity
+    rows: list[int]
+    cols: list[int]
 
 
-def _jacobian_blocks(call: _Call, u_values: list[ca.MX]) -> ca.MX:
-    """D_c: the call's per-point Jacobians on the diagonal (stacked outputs x inputs).
+#: per-point derivatives built in this process, by (kind, the base function's address):
+#: a model's functions are built once (predyn.dynamics.inverse_dynamics reuses its Function),
+#: and the walk's NLPs of one model (its mesh refinement, a sweep's points) share them
+_BUILT: OrderedDict[tuple[str, int], _PerPoint] = OrderedDict()
+_BUILT_MAX = 32
 
-    The per-point Jacobian is the function's own (``base.jacobian()``): a custom one where
-    the function carries it (the inverse dynamics' analytical derivatives, 2-4 times fewer
-    operations than AD of the RNEA), else CasADi's AD of its SX graph.
+
+def _cached(kind: str, base: ca.Function, build) -> _PerPoint:  # noqa: ANN001 - a builder
+    key = (kind, hash(base))
+    if key in _BUILT and _BUILT[key].base.name() == base.name():
+        _BUILT.move_to_end(key)
+        return _BUILT[key]
+    _BUILT[key] = built = build(base)
+    if len(_BUILT) > _BUILT_MAX:
+        _BUILT.popitem(last=False)
+    return built
+
+
+def _point_jacobian(base: ca.Function) -> _PerPoint:
+    """The per-point Jacobian of ``base``'s outputs' nonzeros w.r.t. its stacked inputs.
+
+    It is the function's own (``base.jacobian()``): a custom one where the function carries
+    it (the inverse dynamics' analytical derivatives, 2-4 times fewer operations than AD of
+    the RNEA), else CasADi's AD of its SX graph.
     """
-    base = call.base
     u = base.sx_in()
-    n_in = [s.numel() for s in u]
     blocks = base.jacobian().call([*u, *[ca.SX(*base.size_out(i))
                                          for i in range(base.n_out())]])
     rows, n_out = [], []
@@ -163,22 +184,41 @@ def _jacobian_blocks(call: _Call, u_values: list[ca.MX]) -> ca.MX:
         rows.append(J[nz, :])
         n_out.append(len(nz))
     J = ca.vertcat(*rows)
-    jac = ca.Function(f"jac_{base.name()}", u, [J]).map(call.points)
-    return _block_diagonal(jac(*u_values), J.sparsity(), n_out, n_in, call.points)
+    return _PerPoint(base, ca.Function(f"jac_{base.name()}", u, [J]), J.sparsity(), n_out,
+                     [s.numel() for s in u])
+
+
+def _point_hessian(base: ca.Function) -> _PerPoint:
+    """The per-point Hessian of w^T (``base``'s outputs' nonzeros) w.r.t. its stacked
+    inputs, a function of (inputs, w)."""
+    u = base.sx_in()
+    out = [ca.vec(o.nz[:]) for o in base.call(u)]  # each output's nonzeros, as y holds them
+    z = ca.vertcat(*[ca.vec(s) for s in u])
+    w = ca.SX.sym("w", int(sum(o.numel() for o in out)))
+    H = ca.hessian(ca.dot(w, ca.vertcat(*out)), z)[0]
+    n_in = [s.numel() for s in u]
+    return _PerPoint(base, ca.Function(f"hess_{base.name()}", [*u, w], [H]), H.sparsity(),
+                     n_in, n_in)
+
+
+def _jacobian_blocks(call: _Call, u_values: list[ca.MX]) -> ca.MX:
+    """D_c: the call's per-point Jacobians on the diagonal (stacked outputs x inputs)."""
+    jac = _cached("jacobian", call.base, _point_jacobian)
+    return _block_diagonal(jac.function.map(call.points)(*u_values), jac.pattern, jac.rows,
+                           jac.cols, call.points)
 
 
 def _hessian_blocks(call: _Call, u_values: list[ca.MX], weights: ca.MX) -> ca.MX:
     """B_c: the per-point Hessians of weights_j^T F(u_j) on the diagonal (inputs x inputs);
-    ``weights`` is the call's part of dLambda/dy (its outputs' vecs stacked)."""
-    u, z, out, n_in, n_out = _per_point(call.base)
-    w = ca.SX.sym("w", int(sum(n_out)))
-    H = ca.hessian(ca.dot(w, ca.vertcat(*out)), z)[0]
-    hess = ca.Function(f"hess_{call.base.name()}", [*u, w], [H]).map(call.points)
+    ``weights`` is the call's part of dLambda/dy (its outputs' nonzeros stacked)."""
+    hess = _cached("hessian", call.base, _point_hessian)
+    n_out = [call.base.nnz_out(i) for i in range(call.base.n_out())]
     # dLambda/dy holds output a's point j at offset_a M + k + n_a j: per point, stacked
     W = ca.vertcat(*[ca.reshape(p, n, call.points) for p, n in zip(
         ca.vertsplit(weights, (np.concatenate([[0], np.cumsum(n_out)]) * call.points)
                      .astype(int).tolist()), n_out, strict=True)])
-    return _block_diagonal(hess(*u_values, W), H.sparsity(), n_in, n_in, call.points)
+    return _block_diagonal(hess.function.map(call.points)(*u_values, W), hess.pattern,
+                           hess.rows, hess.cols, call.points)
 
 
 def _split_inputs(call: _Call, u: ca.MX) -> list[ca.MX]:
