@@ -331,8 +331,9 @@ class HermiteSimpson(Transcription):
         block_jacobian: give IPOPT the Jacobian of the constraints assembled from the
             per-point Jacobians of the NLP's mapped functions (inverse dynamics, contact
             forces, passive moments, frame positions; :mod:`predyn.transcription.
-            point_blocks`): the same matrix, with the same sparsity, at a fifth of the cost
-            of CasADi's sweep of the whole graph on the walks.
+            point_blocks`): the same matrix (its pattern that of the per-point Jacobians,
+            the RNEA's analytical ones), at a fifth to an eighth of the cost of CasADi's
+            sweep of the whole graph on the walks.
         block_hessian: likewise the Hessian of the Lagrangian, from the per-point Hessians
             of those functions weighted by their multipliers. The same matrix; CasADi's own
             colouring of the whole NLP pushes ~3 nv directions through every point's RNEA.

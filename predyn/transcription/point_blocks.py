@@ -115,8 +115,8 @@ def _block_diagonal(values: ca.MX, pattern: ca.Sparsity, rows: list[int], cols: 
     ``values`` (R x C*M) holds the M per-point matrices side by side (a mapped function's
     output); their rows fall into groups of ``rows`` sizes, their columns into groups of
     ``cols`` sizes (the stacked outputs and inputs of the per-point function). The result is
-    ordered as the stacked vecs of the mapped function's outputs (rows) and inputs (columns):
-    group a's entry k at point j sits at offset_a M + k + n_a j.
+    ordered as the mapped function's outputs' stacked nonzeros (rows) and inputs' stacked
+    vecs (columns): group a's entry k at point j sits at offset_a M + k + n_a j.
     """
     M = points
     r, c = (np.asarray(v, dtype=np.int64) for v in pattern.get_triplet())
@@ -228,8 +228,8 @@ def _split_inputs(call: _Call, u: ca.MX) -> list[ca.MX]:
                                                                   strict=True)]
 
 
-def _evaluate(lifted: _Lifted, x: ca.MX) -> tuple[ca.MX, ca.MX, list[list[ca.MX]]]:
-    """At x: the calls' inputs u(x), the outputs y(x) and each call's inputs as matrices."""
+def _evaluate(lifted: _Lifted, x: ca.MX) -> tuple[ca.MX, list[list[ca.MX]]]:
+    """At x: the calls' outputs y(x) and each call's inputs as matrices."""
     u = ca.Function("inputs", [lifted.x], [lifted.u])(x)
     per_call, pos, ys = [], 0, []
     for call in lifted.calls:
@@ -238,7 +238,7 @@ def _evaluate(lifted: _Lifted, x: ca.MX) -> tuple[ca.MX, ca.MX, list[list[ca.MX]
         pos += n
         per_call.append(vals)
         ys.extend(ca.vec(o.nz[:]) for o in call.function.call(vals))
-    return u, ca.vertcat(*ys), per_call
+    return ca.vertcat(*ys), per_call
 
 
 def _chain_jacobian(lifted: _Lifted, per_call: list[list[ca.MX]], du_dx: ca.MX) -> ca.MX:
@@ -256,7 +256,7 @@ def jacobian_function(x: ca.MX, g: ca.MX) -> ca.Function | None:
         return None
     light = ca.Function("light", [x, lifted.y], [lifted.exprs[0], lifted.u])
     xs = ca.MX.sym("x", x.shape[0])
-    _, y, per_call = _evaluate(lifted, xs)
+    y, per_call = _evaluate(lifted, xs)
     g_value, u_value = light(xs, y)
     # light.jacobian(): inputs (x, y, g, u), outputs dg/dx, dg/dy, du/dx, du/dy
     gx, gy, ux, _ = light.jacobian()(xs, y, g_value, u_value)
@@ -283,7 +283,7 @@ def hessian_function(x: ca.MX, f: ca.MX, g: ca.MX) -> ca.Function | None:
     H_zz, grad_z = ca.hessian(lag_z, z)
     light = ca.Function("light_lagrangian", [z, lam_f, lam_g], [H_zz, grad_z[nx:]])
     xs = ca.MX.sym("x", nx)
-    _, y, per_call = _evaluate(lifted, xs)
+    y, per_call = _evaluate(lifted, xs)
     Hzz, mu = light(ca.vertcat(xs, y), lam_f, lam_g)
     U = ca.Function("du_dx", [x], [du_dx])(xs)
     Z = ca.vertcat(ca.MX(ca.DM.eye(nx)), _chain_jacobian(lifted, per_call, U))
