@@ -96,8 +96,12 @@ from predyn.transcription.hermite_simpson import interpolate_quadratic
 #: IPOPT options of every walk unless the config's ``solver.ipopt`` says otherwise. MUMPS
 #: with METIS nested dissection: on the 55-DOF KKT system (measured with linear midpoints) its
 #: factorization had ~10x fewer delayed pivots than with the default (AMF) ordering and took
-#: ~0.8 s instead of ~1.2 s per iteration (docs/walking.md).
-WALK_IPOPT_OPTIONS: dict[str, object] = {"mumps_pivot_order": 5}
+#: ~0.8 s instead of ~1.2 s per iteration (docs/walking.md). MUMPS's pivot tolerance 1e-4
+#: instead of IPOPT's 1e-6: with the smaller one the factors of the walks' ill-conditioned
+#: KKT systems are too inaccurate for IPOPT's iterative refinement, which then refactorizes
+#: with a larger tolerance and, failing again, treats the system as singular (two more
+#: factorizations each time); measured in docs/walking.md (Speed).
+WALK_IPOPT_OPTIONS: dict[str, object] = {"mumps_pivot_order": 5, "mumps_pivtol": 1e-4}
 
 
 @dataclass
