@@ -40,7 +40,8 @@ imports, model, transcription, solve, post-processing) and its peak resident set
 (``ru_maxrss`` of the child itself). ``--keep DIR`` keeps each run's folder: its config,
 IPOPT logs and the step's solution (``out/step``).
 
-``--ipopt NAME=VALUE`` adds an IPOPT option to every run (``solver.ipopt``). ``--probe``
+``--ipopt NAME=VALUE`` adds an IPOPT option to every run (``solver.ipopt``; e.g.
+``mumps_pivtol=1e-6``, the previous version's pivot tolerance). ``--probe``
 changes every run's solves the way a probe of docs/walking.md (Speed, tried and not kept)
 did: ``degenerate-hessian`` adds one free variable that enters nothing, so that the KKT
 matrix is singular at δ_w = 0 and IPOPT's degeneracy test keeps the Hessian perturbed from
