@@ -488,8 +488,8 @@ class HermiteSimpson(Transcription):
             out["t"] = mesh_c + mesh_d * T
             return out
 
-        hess_lag = point_blocks.hessian_function(x, f, g) if self.block_hessian else None
-        jac_g = point_blocks.jacobian_function(x, g) if self.block_jacobian else None
+        jac_g, hess_lag = point_blocks.derivative_functions(
+            x, f, g, jacobian=self.block_jacobian, hessian=self.block_hessian)
         expandable = not any(problem.dynamics.is_a(kind) for kind in ("External",))
         return NLP(x=x, f=f, g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, x0=x0,
                    constraint_groups=groups, unpack=unpack, expandable=expandable,

@@ -241,58 +241,84 @@ def _evaluate(lifted: _Lifted, x: ca.MX) -> tuple[ca.MX, list[list[ca.MX]]]:
     return ca.vertcat(*ys), per_call
 
 
-def _chain_jacobian(lifted: _Lifted, per_call: list[list[ca.MX]], du_dx: ca.MX) -> ca.MX:
-    """dy/dx = D U."""
-    D = ca.diagcat(*[_jacobian_blocks(c, v) for c, v in zip(lifted.calls, per_call,
-                                                           strict=True)])
+def _chain_jacobian(calls: list[_Call], per_call: list[list[ca.MX]], du_dx: ca.MX) -> ca.MX:
+    """dy/dx = D U over ``calls`` (du_dx: their inputs' rows)."""
+    D = ca.diagcat(*[_jacobian_blocks(c, v) for c, v in zip(calls, per_call, strict=True)])
     return ca.mtimes(D, du_dx)
+
+
+def _slices(calls: list[_Call], size) -> list[slice]:  # noqa: ANN001 - size of a call
+    out, pos = [], 0
+    for c in calls:
+        n = size(c)
+        out.append(slice(pos, pos + n))
+        pos += n
+    return out
+
+
+def derivative_functions(x: ca.MX, f: ca.MX, g: ca.MX, jacobian: bool = True,
+                         hessian: bool = True) -> tuple[ca.Function | None,
+                                                        ca.Function | None]:
+    """(``jac_g``, ``hess_lag``) of the NLP (x, f, g) assembled from per-point blocks
+    (module docstring), as IPOPT takes them: ``jac_g(x, p) -> (g, jac_g_x)`` and
+    ``hess_lag(x, p, lam_f, lam_g) -> triu(H)``; either is None when not asked for, when
+    there is no mapped call to lift or (the Hessian) when the calls' inputs are not linear
+    in x. One lift of the graph serves both."""
+    lifted = _lift(x, [f, g]) if (jacobian or hessian) else None
+    if lifted is None:
+        return None, None
+    nx = x.shape[0]
+    du_dx = ca.jacobian(lifted.u, x)
+    xs = ca.MX.sym("x", nx)
+    y, per_call = _evaluate(lifted, xs)
+    U = ca.Function("du_dx", [x], [du_dx])(xs)
+    y_of = _slices(lifted.calls, lambda c: sum(o.nnz() for o in c.outputs))
+    u_of = _slices(lifted.calls, lambda c: sum(i.numel() for i in c.inputs))
+    jac = hess = None
+    if jacobian:
+        g_lifted = lifted.exprs[1]
+        # the calls g uses (f may have calls of its own)
+        used = set(ca.jacobian_sparsity(g_lifted, lifted.y).get_col())
+        in_g = [k for k, sl in enumerate(y_of) if used & set(range(sl.start, sl.stop))]
+        light = ca.Function("light", [x, lifted.y], [g_lifted, ca.jacobian(g_lifted, x),
+                                                     ca.jacobian(g_lifted, lifted.y)])
+        g_value, gx, gy = light(xs, y)
+        if in_g:
+            y_rows = np.concatenate([np.arange(y_of[k].start, y_of[k].stop) for k in in_g])
+            u_rows = np.concatenate([np.arange(u_of[k].start, u_of[k].stop) for k in in_g])
+            DU = _chain_jacobian([lifted.calls[k] for k in in_g], [per_call[k] for k in in_g],
+                                 U[u_rows.tolist(), :])
+            J = gx + ca.mtimes(gy[:, y_rows.tolist()], DU)
+        else:
+            J = gx
+        jac = ca.Function("nlp_jac_g", [xs, ca.MX.sym("p", 0)], [g_value, J], ["x", "p"],
+                          ["g", "jac_g_x"])
+    if hessian and not ca.depends_on(du_dx, x):
+        ny = lifted.y.shape[0]
+        lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.shape[0])
+        lagrangian = lam_f * lifted.exprs[0] + ca.dot(lam_g, lifted.exprs[1])
+        z = ca.MX.sym("z", nx + ny)
+        lag_z = ca.substitute([lagrangian], [x, lifted.y], [z[:nx], z[nx:]])[0]
+        H_zz, grad_z = ca.hessian(lag_z, z)
+        light = ca.Function("light_lagrangian", [z, lam_f, lam_g], [H_zz, grad_z[nx:]])
+        Hzz, mu = light(ca.vertcat(xs, y), lam_f, lam_g)
+        Z = ca.vertcat(ca.MX(ca.DM.eye(nx)), _chain_jacobian(lifted.calls, per_call, U))
+        B = ca.diagcat(*[_hessian_blocks(call, vals, mu[sl]) for call, vals, sl in zip(
+            lifted.calls, per_call, y_of, strict=True)])
+        H = ca.mtimes(Z.T, ca.mtimes(Hzz, Z)) + ca.mtimes(U.T, ca.mtimes(B, U))
+        hess = ca.Function("hess_lag", [xs, ca.MX.sym("p", 0), lam_f, lam_g], [ca.triu(H)],
+                           ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
+    return jac, hess
 
 
 def jacobian_function(x: ca.MX, g: ca.MX) -> ca.Function | None:
     """``jac_g(x, p) -> (g, jac_g_x)`` assembled from the per-point Jacobians of g's mapped
     calls (module docstring), as IPOPT's ``jac_g``; None when g has no call to lift."""
-    lifted = _lift(x, [g])
-    if lifted is None:
-        return None
-    light = ca.Function("light", [x, lifted.y], [lifted.exprs[0], lifted.u])
-    xs = ca.MX.sym("x", x.shape[0])
-    y, per_call = _evaluate(lifted, xs)
-    g_value, u_value = light(xs, y)
-    # light.jacobian(): inputs (x, y, g, u), outputs dg/dx, dg/dy, du/dx, du/dy
-    gx, gy, ux, _ = light.jacobian()(xs, y, g_value, u_value)
-    J = gx + ca.mtimes(gy, _chain_jacobian(lifted, per_call, ux))
-    return ca.Function("nlp_jac_g", [xs, ca.MX.sym("p", 0)], [g_value, J], ["x", "p"],
-                       ["g", "jac_g_x"])
+    return derivative_functions(x, ca.MX(0), g, hessian=False)[0]
 
 
 def hessian_function(x: ca.MX, f: ca.MX, g: ca.MX) -> ca.Function | None:
     """``hess_lag(x, p, lam_f, lam_g) -> triu(H)`` assembled from the per-point Hessians of
     the mapped calls of f and g (module docstring), as IPOPT's ``hess_lag``; None when there
     is no call to lift or the calls' inputs are not linear in x."""
-    lifted = _lift(x, [f, g])
-    if lifted is None:
-        return None
-    du_dx = ca.jacobian(lifted.u, x)
-    if ca.depends_on(du_dx, x):
-        return None
-    nx, ny = x.shape[0], lifted.y.shape[0]
-    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.shape[0])
-    lagrangian = lam_f * lifted.exprs[0] + ca.dot(lam_g, lifted.exprs[1])
-    z = ca.MX.sym("z", nx + ny)
-    lag_z = ca.substitute([lagrangian], [x, lifted.y], [z[:nx], z[nx:]])[0]
-    H_zz, grad_z = ca.hessian(lag_z, z)
-    light = ca.Function("light_lagrangian", [z, lam_f, lam_g], [H_zz, grad_z[nx:]])
-    xs = ca.MX.sym("x", nx)
-    y, per_call = _evaluate(lifted, xs)
-    Hzz, mu = light(ca.vertcat(xs, y), lam_f, lam_g)
-    U = ca.Function("du_dx", [x], [du_dx])(xs)
-    Z = ca.vertcat(ca.MX(ca.DM.eye(nx)), _chain_jacobian(lifted, per_call, U))
-    pos, blocks = 0, []
-    for call, vals in zip(lifted.calls, per_call, strict=True):
-        n = sum(o.nnz() for o in call.outputs)
-        blocks.append(_hessian_blocks(call, vals, mu[pos:pos + n]))
-        pos += n
-    B = ca.diagcat(*blocks)
-    H = ca.mtimes(Z.T, ca.mtimes(Hzz, Z)) + ca.mtimes(U.T, ca.mtimes(B, U))
-    return ca.Function("hess_lag", [xs, ca.MX.sym("p", 0), lam_f, lam_g], [ca.triu(H)],
-                       ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
+    return derivative_functions(x, f, g, jacobian=False)[1]
