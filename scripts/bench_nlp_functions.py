@@ -11,24 +11,24 @@ without ``--cold``: the library start's NLP; with it, the sagittal stage's), and
 solving it times, at the NLP's start x0, CasADi's functions of that NLP as IPOPT gets them
 (``nlpsol(...).get_function``):
 
-* ``mx`` (the reference, the previous version): f and g kept MX (their mapped per-point
-  functions SX); CasADi builds the Jacobian of g by forward sweeps over the MX graph (its
-  operations and the forward directions of each function it calls are reported);
+* ``mx`` (the reference): f and g kept MX (their mapped per-point functions SX); CasADi
+  builds the Jacobian of g by forward sweeps over the MX graph (its operations and the
+  forward directions of each function it calls are reported) and the Hessian of the
+  Lagrangian by its own colouring of the graph;
 * ``sx``: the same NLP with ``expand: True``: f and g expanded to SX before CasADi builds
-  the Jacobian;
-* ``blocks`` (as predyn solves, ``transcription.block_jacobian``): the Jacobian assembled
-  from the per-point Jacobians of the mapped functions
+  both;
+* ``blocks`` (as predyn solves, ``transcription: {block_jacobian, block_hessian}``): both
+  assembled from the per-point derivatives of the mapped functions
   (:mod:`predyn.transcription.point_blocks`);
 * ``compiled`` (``--compile``, slow: minutes): the SX Jacobian of g generated as C and
   compiled with gcc ``-O1`` (``predyn.dynamics.codegen``'s flags), loaded back.
 
-The Hessian is the NLP's block Hessian in every variant (``transcription.block_hessian``).
-
 Per variant: the set-up time (``nlpsol`` construction, i.e. what building the functions
-costs; for ``blocks`` also building the assembled Jacobian, which the transcription does; for
-``compiled`` the C generation and the compiler), and the wall time per call of
+costs; for ``blocks`` also building the two assembled functions, which the transcription
+does; for ``compiled`` the C generation and the compiler), the wall time per call of
 ``nlp_jac_g`` and ``nlp_hess_l`` (mean of ``--repeat`` calls after one warm-up call), with
-the ratio against ``mx``. Prints a table and, last, one JSON line.
+the ratio against ``mx``, and the largest difference of each matrix from ``mx``'s. Prints a
+table and, last, one JSON line.
 """
 
 from __future__ import annotations
@@ -134,22 +134,24 @@ def main(argv: list[str] | None = None) -> int:
 
     nlp, solver = first_nlp(args.config, args.nodes, args.cold)
     x0 = np.asarray(nlp.x0, float)
-    lam_g = np.ones(nlp.g.shape[0])
+    lam_g = np.linspace(-1.0, 1.0, nlp.g.shape[0])  # (one sign would hide a sign error)
     rows: dict[str, dict[str, float]] = {}
     jacobians: dict[str, ca.DM] = {}
+    hessians: dict[str, ca.DM] = {}
     jac_sx = None
-    casadi_jacobian = dataclasses.replace(nlp, info={**nlp.info, "jac_g": None})
-    for name, variant, expand in (("mx", casadi_jacobian, False), ("sx", casadi_jacobian, True),
+    casadis = dataclasses.replace(nlp, info={**nlp.info, "jac_g": None, "hess_lag": None})
+    for name, variant, expand in (("mx", casadis, False), ("sx", casadis, True),
                                   ("blocks", nlp, False)):
         s, setup = nlpsol_of(variant, solver, expand)
-        if name == "blocks":  # built with the NLP: its set-up is that of the function
+        if name == "blocks":  # built with the NLP: their set-up is the transcription's
             t0 = time.perf_counter()
-            point_blocks.jacobian_function(nlp.x, nlp.g)
+            point_blocks.derivative_functions(nlp.x, nlp.f, nlp.g)
             setup += time.perf_counter() - t0
         jac, hess = s.get_function("nlp_jac_g"), s.get_function("nlp_hess_l")
         rows[name] = {"setup_s": setup, "jac_g_s": per_call(jac, [x0, []], args.repeat),
                       "hess_l_s": per_call(hess, [x0, [], 1.0, lam_g], args.repeat)}
         jacobians[name] = ca.DM(jac(x0, [])[1])  # (outputs: g, then its Jacobian)
+        hessians[name] = ca.DM(hess(x0, [], 1.0, lam_g))
         if name == "sx":
             jac_sx = jac
         elif name == "mx":
@@ -161,10 +163,13 @@ def main(argv: list[str] | None = None) -> int:
                                 "jac_g_s": per_call(ext, [x0, []], args.repeat),
                                 "hess_l_s": float("nan")}
             jacobians["compiled"] = ca.DM(ext(x0, [])[1])
-    # every variant computes the same Jacobian (to rounding)
+    # every variant computes the same matrices (to rounding)
     for name, r in rows.items():
         r["jac_g_max_abs_diff_vs_mx"] = float(ca.mmax(ca.fabs(jacobians[name]
                                                               - jacobians["mx"])))
+        if name in hessians:
+            r["hess_l_max_abs_diff_vs_mx"] = float(ca.mmax(ca.fabs(hessians[name]
+                                                                   - hessians["mx"])))
     ref = rows["mx"]
     print(f"{args.config.name}: {nlp.x.shape[0]} variables, {nlp.g.shape[0]} constraints; "
           f"the MX Jacobian: {sweep['operations']} operations, forward directions "
@@ -180,7 +185,9 @@ def main(argv: list[str] | None = None) -> int:
                       "omp_num_threads": os.environ.get("OMP_NUM_THREADS"),
                       "variants": {k: {m: (None if np.isnan(v) else v) for m, v in r.items()}
                                    for k, r in rows.items()},
-                      "ratios_vs_mx": {k: {"jac_g": r["jac_g_s"] / ref["jac_g_s"]}
+                      "ratios_vs_mx": {k: {"jac_g": r["jac_g_s"] / ref["jac_g_s"],
+                                           "hess_l": (None if np.isnan(r["hess_l_s"])
+                                                      else r["hess_l_s"] / ref["hess_l_s"])}
                                        for k, r in rows.items()},
                       "mx_jacobian": sweep}))
     return 0

@@ -187,6 +187,11 @@ DISTAL_DOFS = ("elbow_pronation", "wrist_flexion", "wrist_deviation", "head_flex
                "head_rotation")
 
 
+def casadi_jacobian(nlp):  # noqa: ANN001, ANN201 - an NLP
+    """``nlp`` without its assembled Jacobian of g: IPOPT gets CasADi's own."""
+    return dataclasses.replace(nlp, info={**nlp.info, "jac_g": None})
+
+
 def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
                 step_time: float) -> None:
     """Change this process's solves for a ``--probe`` (see the module docstring); the task's
@@ -237,8 +242,7 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
 
         def solve(self, nlp, lam_x0=None, lam_g0=None):  # noqa: ANN001, ANN202
             free = ca.MX.sym("free", 1)  # enters nothing: the KKT matrix is singular at dw = 0
-            info = dict(nlp.info)
-            info.pop("jac_g", None)  # of the narrower x: CasADi's own for the wider one
+            info = casadi_jacobian(nlp).info  # jac_g is of the narrower x
             hess = info.get("hess_lag")
             if hess is not None:
                 x = ca.MX.sym("x", nlp.x.shape[0] + 1)
@@ -284,24 +288,17 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
             return sol
 
         Study.solve = oracle
-    elif name == "expand":
-        plain_expanded = solver_cls.solve
+    elif name in ("expand", "casadi-jacobian"):
+        plain_solve = solver_cls.solve
+        expand = name == "expand"
 
-        def expanded(self, nlp, lam_x0=None, lam_g0=None):  # noqa: ANN001, ANN202
-            # f and g (and CasADi's Jacobian of g) as SX; the block Hessian stays MX
-            nlp = dataclasses.replace(nlp, info={**nlp.info, "jac_g": None})
-            return plain_expanded(dataclasses.replace(self, expand=True), nlp, lam_x0, lam_g0)
+        def with_casadi_jacobian(self, nlp, lam_x0=None, lam_g0=None):  # noqa: ANN001, ANN202
+            # CasADi's Jacobian of g (the previous version's), of f and g as SX with
+            # ``expand``; the block Hessian stays MX
+            solver = dataclasses.replace(self, expand=True) if expand else self
+            return plain_solve(solver, casadi_jacobian(nlp), lam_x0, lam_g0)
 
-        solver_cls.solve = expanded
-    elif name == "casadi-jacobian":
-        plain_jacobian = solver_cls.solve
-
-        def casadi_jacobian(self, nlp, lam_x0=None, lam_g0=None):  # noqa: ANN001, ANN202
-            # the previous version's Jacobian: CasADi's forward sweeps of the MX graph
-            nlp = dataclasses.replace(nlp, info={**nlp.info, "jac_g": None})
-            return plain_jacobian(self, nlp, lam_x0, lam_g0)
-
-        solver_cls.solve = casadi_jacobian
+        solver_cls.solve = with_casadi_jacobian
     else:
         raise ValueError(f"--probe: expected one of {PROBES}, got {probe!r}")
 

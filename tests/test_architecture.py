@@ -38,11 +38,12 @@ PACKAGE = ROOT / "predyn"
 #: (``predyn.task`` covers ``predyn.task`` and ``predyn.task.*``; an exact name wins over a
 #: prefix).
 LAYERS: list[tuple[str, tuple[str, ...]]] = [
-    # what every layer may use: errors, atomic writes, fd capture, metrics, the task table
+    # what every layer may use: errors, atomic writes, the built-once store, fd capture,
+    # metrics, the task table
     # and facts without dependencies: JSON values, OS error wording, the GRF contact
     # threshold, the anthropometric tables (the config's subject ranges come from them)
-    ("base", ("predyn.errors", "predyn.atomic", "predyn.cstreams", "predyn.metrics",
-              "predyn.tasks", "predyn.jsonable", "predyn.oserrors", "predyn.grf",
+    ("base", ("predyn.errors", "predyn.atomic", "predyn.built_once", "predyn.cstreams",
+              "predyn.metrics", "predyn.tasks", "predyn.jsonable", "predyn.oserrors", "predyn.grf",
               "predyn.skeleton.anthropometry")),
     ("config", ("predyn.config",)),
     ("skeleton", ("predyn.skeleton", "predyn.models")),

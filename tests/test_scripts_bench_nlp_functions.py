@@ -31,9 +31,10 @@ def test_both_variants_time_the_same_jacobian_of_the_walk_s_first_nlp(tmp_path, 
     assert set(out["variants"]) == {"mx", "sx", "blocks"}
     for row in out["variants"].values():
         assert row["setup_s"] > 0 and row["jac_g_s"] > 0 and row["hess_l_s"] > 0
-        # the expanded NLP's and the assembled Jacobians are the same matrix, not just
-        # faster
+        # the expanded NLP's and the assembled Jacobians and Hessians are the same
+        # matrices, not just faster
         assert row["jac_g_max_abs_diff_vs_mx"] < 1e-8
+        assert row["hess_l_max_abs_diff_vs_mx"] < 1e-6
     # the ratios are of the timed calls, against MX's
     mx = out["variants"]["mx"]["jac_g_s"]
     for name, row in out["variants"].items():

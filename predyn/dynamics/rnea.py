@@ -21,12 +21,12 @@ constant zeros fold while the graph is built.
 from __future__ import annotations
 
 import hashlib
-from collections import OrderedDict
 from typing import Literal
 
 import casadi as ca
 import pinocchio as pin
 
+from predyn.built_once import BuiltOnce
 from predyn.dynamics.backend import Backend, pinocchio_rnea, resolve_backend
 from predyn.dynamics.rnea_derivatives import rnea_derivatives
 from predyn.dynamics.spatial import Force, Inertia, Motion, const
@@ -34,10 +34,9 @@ from predyn.dynamics.tree import Link, kinematic_tree
 
 FUNCTION_NAME = "inverse_dynamics"
 
-#: inverse-dynamics Functions built in this process, by model content and options (most
-#: recent last); a sweep's or an identification's repeated builds of one model reuse them
-_BUILT: OrderedDict[tuple, ca.Function] = OrderedDict()
-_BUILT_MAX = 8
+#: inverse-dynamics Functions built in this process, by model content and options: a
+#: sweep's or an identification's repeated builds of one model reuse them
+_BUILT: BuiltOnce[ca.Function] = BuiltOnce(8)
 
 
 def rnea_expression(model: pin.Model, q: ca.SX, v: ca.SX, a: ca.SX,
@@ -115,14 +114,7 @@ def inverse_dynamics(model: pin.Model, *, with_fext: bool = False, backend: Back
         raise ValueError(f"jacobian must be 'analytic' or 'ad', got {jacobian!r}")
     chosen = resolve_backend(backend)
     key = (hashlib.sha1(model.saveToString().encode()).hexdigest(), with_fext, chosen, jacobian)
-    if key in _BUILT:
-        _BUILT.move_to_end(key)
-        return _BUILT[key]
-    f = _build(model, with_fext, chosen, jacobian)
-    _BUILT[key] = f
-    if len(_BUILT) > _BUILT_MAX:
-        _BUILT.popitem(last=False)
-    return f
+    return _BUILT.get(key, lambda: _build(model, with_fext, chosen, jacobian))
 
 
 def _build(model: pin.Model, with_fext: bool, chosen: str, jacobian: str) -> ca.Function:

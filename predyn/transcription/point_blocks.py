@@ -40,11 +40,12 @@ derivatives are used.
 
 from __future__ import annotations
 
-from collections import OrderedDict
 from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
+
+from predyn.built_once import BuiltOnce
 
 
 @dataclass
@@ -152,19 +153,12 @@ class _PerPoint:
 #: per-point derivatives built in this process, by (kind, the base function's address):
 #: a model's functions are built once (predyn.dynamics.inverse_dynamics reuses its Function),
 #: and the walk's NLPs of one model (its mesh refinement, a sweep's points) share them
-_BUILT: OrderedDict[tuple[str, int], _PerPoint] = OrderedDict()
-_BUILT_MAX = 32
+_BUILT: BuiltOnce[_PerPoint] = BuiltOnce(32)
 
 
 def _cached(kind: str, base: ca.Function, build) -> _PerPoint:  # noqa: ANN001 - a builder
-    key = (kind, hash(base))
-    if key in _BUILT and _BUILT[key].base.name() == base.name():
-        _BUILT.move_to_end(key)
-        return _BUILT[key]
-    _BUILT[key] = built = build(base)
-    if len(_BUILT) > _BUILT_MAX:
-        _BUILT.popitem(last=False)
-    return built
+    # (each entry holds its base, so no other function can take over that address)
+    return _BUILT.get((kind, hash(base)), lambda: build(base))
 
 
 def _point_jacobian(base: ca.Function) -> _PerPoint:
@@ -241,12 +235,6 @@ def _evaluate(lifted: _Lifted, x: ca.MX) -> tuple[ca.MX, list[list[ca.MX]]]:
     return ca.vertcat(*ys), per_call
 
 
-def _chain_jacobian(calls: list[_Call], per_call: list[list[ca.MX]], du_dx: ca.MX) -> ca.MX:
-    """dy/dx = D U over ``calls`` (du_dx: their inputs' rows)."""
-    D = ca.diagcat(*[_jacobian_blocks(c, v) for c, v in zip(calls, per_call, strict=True)])
-    return ca.mtimes(D, du_dx)
-
-
 def _slices(calls: list[_Call], size) -> list[slice]:  # noqa: ANN001 - size of a call
     out, pos = [], 0
     for c in calls:
@@ -274,6 +262,7 @@ def derivative_functions(x: ca.MX, f: ca.MX, g: ca.MX, jacobian: bool = True,
     U = ca.Function("du_dx", [x], [du_dx])(xs)
     y_of = _slices(lifted.calls, lambda c: sum(o.nnz() for o in c.outputs))
     u_of = _slices(lifted.calls, lambda c: sum(i.numel() for i in c.inputs))
+    D = [_jacobian_blocks(c, v) for c, v in zip(lifted.calls, per_call, strict=True)]
     jac = hess = None
     if jacobian:
         g_lifted = lifted.exprs[1]
@@ -286,8 +275,7 @@ def derivative_functions(x: ca.MX, f: ca.MX, g: ca.MX, jacobian: bool = True,
         if in_g:
             y_rows = np.concatenate([np.arange(y_of[k].start, y_of[k].stop) for k in in_g])
             u_rows = np.concatenate([np.arange(u_of[k].start, u_of[k].stop) for k in in_g])
-            DU = _chain_jacobian([lifted.calls[k] for k in in_g], [per_call[k] for k in in_g],
-                                 U[u_rows.tolist(), :])
+            DU = ca.mtimes(ca.diagcat(*[D[k] for k in in_g]), U[u_rows.tolist(), :])
             J = gx + ca.mtimes(gy[:, y_rows.tolist()], DU)
         else:
             J = gx
@@ -302,7 +290,7 @@ def derivative_functions(x: ca.MX, f: ca.MX, g: ca.MX, jacobian: bool = True,
         H_zz, grad_z = ca.hessian(lag_z, z)
         light = ca.Function("light_lagrangian", [z, lam_f, lam_g], [H_zz, grad_z[nx:]])
         Hzz, mu = light(ca.vertcat(xs, y), lam_f, lam_g)
-        Z = ca.vertcat(ca.MX(ca.DM.eye(nx)), _chain_jacobian(lifted.calls, per_call, U))
+        Z = ca.vertcat(ca.MX(ca.DM.eye(nx)), ca.mtimes(ca.diagcat(*D), U))  # [I; dy/dx]
         B = ca.diagcat(*[_hessian_blocks(call, vals, mu[sl]) for call, vals, sl in zip(
             lifted.calls, per_call, y_of, strict=True)])
         H = ca.mtimes(Z.T, ca.mtimes(Hzz, Z)) + ca.mtimes(U.T, ca.mtimes(B, U))
