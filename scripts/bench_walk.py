@@ -4,8 +4,8 @@ Usage::
 
     OMP_NUM_THREADS=1 python scripts/bench_walk.py [--configs configs/walk.yaml ...]
         [--meshes default,2x,50] [--starts cold,library,multipliers] [--nearby-speed 1.4]
-        [--max-iter N] [--timeout S] [--ipopt NAME=VALUE ...] [--probe NAME[=VALUE]]
-        [--keep DIR] [--no-log]
+        [--max-iter N] [--timeout S] [--ipopt NAME=VALUE ...] [--set KEY=VALUE ...]
+        [--probe NAME[=VALUE]] [--keep DIR] [--no-log]
 
 Each run is a fresh process (``--child``), one at a time. Per config, mesh and start:
 
@@ -37,11 +37,18 @@ less the back solves and the symbolic factorization,
 ``predyn.solve.stats.factorization_wall``); the wall time of the NLP functions (CasADi's
 ``t_wall_nlp_*``); IPOPT's solve time; the process's wall time (interpreter start to exit:
 imports, model, transcription, solve, post-processing) and its peak resident set
-(``ru_maxrss`` of the child itself). ``--keep DIR`` keeps each run's folder: its config,
+(``ru_maxrss`` of the child itself); whether the NLP's derivatives called compiled per-point
+functions (``compiled_derivatives``, "(compiled derivatives)" in the table) and how many
+libraries the run had to compile (``libraries_compiled``: 0 once predyn's cache has them;
+the wall includes the compiler then). ``--keep DIR`` keeps each run's folder: its config,
 IPOPT logs and the step's solution (``out/step``).
 
 ``--ipopt NAME=VALUE`` adds an IPOPT option to every run (``solver.ipopt``; e.g.
-``mumps_pivtol=1e-6``, the previous version's pivot tolerance). ``--probe``
+``mumps_permuting_scaling=7``, the previous version's MUMPS permutation and scaling,
+or ``mumps_pivtol=1e-6``, the pivot tolerance of the version before). ``--set
+section.key=VALUE`` changes a config key of every run (VALUE as YAML; e.g.
+``transcription.compile_derivatives=never``, the previous version's per-point derivatives in
+CasADi's SX machine). ``--probe``
 changes every run's solves the way a probe of docs/walking.md (Speed, tried and not kept)
 did: ``degenerate-hessian`` adds one free variable that enters nothing, so that the KKT
 matrix is singular at δ_w = 0 and IPOPT's degeneracy test keeps the Hessian perturbed from
@@ -116,14 +123,29 @@ def write_config(base: Path, path: Path, **changes: object) -> Path:
 
 
 # -- the child: one run -------------------------------------------------------------------
+def compiled_derivatives(nlp) -> bool:  # noqa: ANN001 - an NLP
+    """Whether the NLP's assembled derivatives call compiled per-point functions."""
+    return any(fn.class_name() == "External" for name in ("jac_g", "hess_lag")
+               if nlp.info.get(name) is not None for fn in nlp.info[name].find_functions())
+
+
 def child(spec: dict) -> dict:
     """One run in this process (see the module docstring); returns its figures."""
     from predyn.config import load_config
+    from predyn.dynamics import codegen
     from predyn.solve import IpoptSolver
     from predyn.solve.stats import log_options, summarize
     from predyn.tasks.walk import library as gait_library
     from predyn.tasks.walk import run as walk
 
+    built: list[str] = []  # the libraries compiled by this run (none when the cache has them)
+    plain_build = codegen._build
+
+    def counted_build(source, library, cc, flags):  # noqa: ANN001, ANN202
+        built.append(library.name)
+        return plain_build(source, library, cc, flags)
+
+    codegen._build = counted_build
     t0 = time.perf_counter()
     logdir = Path(spec["logdir"])
     records: list[dict] = []
@@ -138,7 +160,8 @@ def child(spec: dict) -> dict:
         res = plain_solve(logged, nlp, lam_x0, lam_g0)
         text = path.read_text(errors="replace") if path.is_file() else None
         rec = summarize(text, res.stats, res.iterations)
-        rec.update(n_variables=int(nlp.x.shape[0]), n_constraints=int(nlp.g.shape[0]),
+        rec.update(compiled_derivatives=compiled_derivatives(nlp),
+                   n_variables=int(nlp.x.shape[0]), n_constraints=int(nlp.g.shape[0]),
                    status=res.status, success=res.success, solve_s=res.solve_time_s,
                    multipliers=lam_x0 is not None)
         records.append(rec)
@@ -168,6 +191,7 @@ def child(spec: dict) -> dict:
                   start_used=str(sol.summary.get("start")),
                   multipliers_warm_start=sol.summary.get("multipliers_warm_start"),
                   in_process_wall_s=time.perf_counter() - t0, solves=len(records),
+                  libraries_compiled=len(built),
                   peak_rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)
     if len(records) > 1:  # the sagittal stage (and restarts) before the last solve
         # (no factorization count under --no-log)
@@ -343,7 +367,8 @@ def table(rows: list[dict]) -> str:
             f"{_f(r.get('function_wall_s'), '.2f'):>6s} {_f(r.get('solve_s'), '.1f'):>8s} "
             f"{_f(r.get('process_wall_s'), '.1f'):>7s} {_f(r.get('peak_rss_mb'), '.0f'):>7s}  "
             + (r["not_run"] if "not_run" in r else
-               f"{r.get('status')} obj {r.get('objective', float('nan')):.5g}"))
+               f"{r.get('status')} obj {r.get('objective', float('nan')):.5g}"
+               + (" (compiled derivatives)" if r.get("compiled_derivatives") else "")))
         for e in r.get("earlier_solves", []):
             lines.append(f"{'':20s} {'':>3s} {'  stage':10s} {e['iterations']:>5d} "
                          f"{_f(e.get('numeric_factorizations'), 'd'):>5s} {'':>5s} {'':>5s} "
@@ -384,6 +409,8 @@ def main(argv: list[str] | None = None) -> int:
                     "solution in <run>/out/step) here")
     ap.add_argument("--ipopt", action="append", default=[], metavar="NAME=VALUE",
                     help="a further IPOPT option for every run (solver.ipopt)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="sets",
+                    help="a config key of every run, section.key=VALUE (VALUE as YAML)")
     ap.add_argument("--probe", help="a change that was tried and not kept, or the previous "
                     "version, for every run: degenerate-hessian, stretched-multipliers=POWER, "
                     "fine-multipliers, free-anchors (module docstring)")
@@ -399,6 +426,12 @@ def main(argv: list[str] | None = None) -> int:
     for item in args.ipopt:
         name, _, value = item.partition("=")
         ipopt[name] = yaml.safe_load(value)
+    sets: dict[str, object] = {}
+    for item in args.sets:
+        key, eq, value = item.partition("=")
+        if not eq or "." not in key:
+            ap.error(f"--set: expected section.key=VALUE, got {item!r}")
+        sets[key] = yaml.safe_load(value)
     if args.probe is not None and args.probe.partition("=")[0] not in PROBES:
         ap.error(f"--probe: expected one of {PROBES}, got {args.probe!r}")
     bad = [s for s in starts if s not in STARTS]
@@ -418,8 +451,8 @@ def main(argv: list[str] | None = None) -> int:
                     runs += [("+mult", True), ("-mult", True)] if s == "multipliers" \
                         else [(s, s in ("+mult", "-mult"))]
                 for name, nearby in runs:
-                    tag = f"{base.stem}_n{n}_{name}" + "".join(f"_{k}-{v}"
-                                                               for k, v in ipopt.items())
+                    tag = f"{base.stem}_n{n}_{name}" + "".join(
+                        f"_{k}-{v}" for k, v in [*ipopt.items(), *sets.items()])
                     folder = tmp / tag
                     folder.mkdir(parents=True, exist_ok=True)
                     changes: dict[str, object] = {"transcription.nodes": n,
@@ -431,13 +464,14 @@ def main(argv: list[str] | None = None) -> int:
                     if ipopt:
                         changes["solver.ipopt"] = {**(data.get("solver") or {}).get(
                             "ipopt", {}), **ipopt}
+                    changes.update(sets)
                     path = write_config(base, folder / "config.yaml", **changes)
                     spec = {"config": str(path), "start": name, "out": str(folder / "out"),
                             "logdir": str(folder), "log": not args.no_log,
                             "probe": args.probe}
                     r = run_child(spec, args.timeout)
                     r.update(config=base.name, nodes=n, start=name,
-                             ipopt=ipopt or None, probe=args.probe,
+                             ipopt=ipopt or None, sets=sets or None, probe=args.probe,
                              speed=args.nearby_speed if nearby else data.get("speed"))
                     rows.append(r)
                     print(table([r]).splitlines()[-1], file=sys.stderr, flush=True)

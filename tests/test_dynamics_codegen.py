@@ -112,3 +112,10 @@ def test_an_nlp_is_not_compiled(tmp_path):
     solver = ca.nlpsol("solver", "ipopt", {"x": x, "f": ca.sumsqr(x)})
     with pytest.raises(codegen.CompilationError, match="not the NLP"):
         compile_function(solver, cache_dir=tmp_path)
+
+
+def test_on_build_is_told_of_a_compilation_only(tau_fn, tmp_path):
+    built: list = []
+    compile_function(tau_fn, cache_dir=tmp_path, derivative_order=0, on_build=built.append)
+    compile_function(tau_fn, cache_dir=tmp_path, derivative_order=0, on_build=built.append)
+    assert len(built) == 1 and built[0].parent == tmp_path and built[0].suffix == ".so"

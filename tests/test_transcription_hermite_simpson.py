@@ -151,3 +151,9 @@ def test_torque_scale_floor_and_control_quadrature(pendulum):
     assert float((vals**2 * w).sum()) == pytest.approx(
         4 + 6 + (9 - 4) / 3 - 6 / 4 + 1 / 5, rel=1e-12)  # int (2 + 3t - t^2)^2
     assert float((rates**2 * w).sum()) == pytest.approx(9 - 6 + 4 / 3, rel=1e-12)
+
+
+def test_compile_derivatives_takes_a_policy():
+    assert HermiteSimpson(4, compile_derivatives="auto").compile_derivatives == "auto"
+    with pytest.raises(ValueError, match="compile_derivatives must be one of"):
+        HermiteSimpson(4, compile_derivatives="yes")

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import casadi as ca
 import numpy as np
+import pytest
 
 from predyn.transcription import point_blocks
 
@@ -117,3 +118,54 @@ def test_per_point_derivatives_are_built_once_per_function() -> None:
     built = [k for k, v in point_blocks._BUILT.items() if v.base.name() in ("two", "frames")
              and hash(v.base) in (hash(two), hash(frames))]
     assert sorted(kind for kind, _ in built) == ["hessian", "hessian", "jacobian", "jacobian"]
+
+
+def test_compiled_per_point_derivatives_equal_casadi(tmp_path, monkeypatch) -> None:
+    """compiled="always": the per-point Jacobians and Hessians run as C libraries built into
+    the cache (each compilation announced first), and both matrices stay CasADi's."""
+    monkeypatch.setenv("PREDYN_CACHE_DIR", str(tmp_path))
+    x, f, g = _nlp()
+    told: list[str] = []
+    jac, hess = point_blocks.derivative_functions(x, f, g, compiled="always",
+                                                  report=told.append)
+    libraries = sorted(p.name for p in tmp_path.glob("*.so"))
+    assert [n.split("_")[0] for n in libraries] == ["hess", "hess", "jac", "jac"]
+    assert len(told) == 4 and all(t.startswith("[compile] ") for t in told)
+    for assembled in (jac, hess):
+        assert "External" in {fn.class_name() for fn in assembled.find_functions()}
+    lf, lg = ca.MX.sym("lf"), ca.MX.sym("lg", g.shape[0])
+    ref = ca.Function("ref", [x, lf, lg], [ca.jacobian(g, x),
+                                           ca.triu(ca.hessian(lf * f + ca.dot(lg, g), x)[0])])
+    x0, lam = _point(x.shape[0]), _point(g.shape[0], seed=2)
+    J_ref, H_ref = (m.full() for m in ref(x0, 0.7, lam))
+    assert np.max(np.abs(jac(x0, np.zeros(0))[1].full() - J_ref)) <= 1e-12 * np.max(
+        np.abs(J_ref))
+    assert np.max(np.abs(hess(x0, np.zeros(0), 0.7, lam).full() - H_ref)) <= 1e-12 * np.max(
+        np.abs(H_ref))
+
+
+def test_a_failing_compiler_leaves_the_sx_functions(monkeypatch) -> None:
+    def no_compiler(*args, **kwargs):
+        raise point_blocks.CompilationError("no C compiler found")
+
+    monkeypatch.setattr(point_blocks, "compile_function", no_compiler)
+    x, f, g = _nlp()
+    told: list[str] = []
+    jac, hess = point_blocks.derivative_functions(x, f, g, compiled="always",
+                                                  report=told.append)
+    assert "External" not in {f.class_name() for f in jac.find_functions()}
+    assert told and all("not compiled (no C compiler found)" in t for t in told)
+    x0 = _point(x.shape[0])
+    J_ref = ca.Function("ref", [x], [ca.jacobian(g, x)])(x0).full()
+    assert np.max(np.abs(jac(x0, np.zeros(0))[1].full() - J_ref)) <= 1e-12 * np.max(
+        np.abs(J_ref))
+
+
+def test_compile_decision() -> None:
+    limit = point_blocks.AUTO_COMPILE_MAX_INSTRUCTIONS
+    assert point_blocks.compile_decision(limit, "auto")
+    assert not point_blocks.compile_decision(limit + 1, "auto")
+    assert point_blocks.compile_decision(10 * limit, "always")
+    assert not point_blocks.compile_decision(1, "never")
+    with pytest.raises(ValueError, match="compiled: expected one of"):
+        point_blocks.compile_decision(1, "sometimes")

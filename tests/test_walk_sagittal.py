@@ -196,6 +196,8 @@ def test_cycle_second_half_is_mirrored_step(result) -> None:
     ({"loads": [{"segment": "backpack_frame", "mass": 20.0}]}, "loads.0.segment"),
     ({"loads": [{"segment": "left_heel_joint", "mass": 1.0}]}, "loads.0.segment"),  # no link
     ({"loads": [{"segment": "left_heel", "mass": 1.0}]}, "model"),  # one-sided: not symmetric
+    ({"transcription": {"nodes": NODES, "compile_derivatives": "sometimes"}},
+     "transcription.compile_derivatives"),
 ])
 def test_bad_input_exits_2(tmp_path: Path, override: dict, key: str) -> None:
     path = _config(tmp_path, **override)
@@ -207,17 +209,21 @@ def test_bad_input_exits_2(tmp_path: Path, override: dict, key: str) -> None:
     assert str(path) in lines[0] and key in lines[0]
 
 
-def test_block_derivatives_equal_casadis(tmp_path: Path) -> None:
+@pytest.mark.parametrize("compiled", ["never", "always"])
+def test_block_derivatives_equal_casadis(tmp_path: Path, compiled: str, monkeypatch) -> None:
     """The Hessian of the Lagrangian and the Jacobian of the constraints assembled from
     per-point blocks (block_hessian, block_jacobian) are CasADi's, to rounding (the
-    Jacobian's pattern is the analytical RNEA derivatives', not CasADi's: compared dense)."""
+    Jacobian's pattern is the analytical RNEA derivatives', not CasADi's: compared dense),
+    with the per-point derivatives in CasADi's SX machine or compiled to C."""
     import casadi as ca
 
     from predyn.transcription import HermiteSimpson
 
+    monkeypatch.setenv("PREDYN_CACHE_DIR", str(tmp_path / "cache"))  # (if not loaded yet)
     pred = walk.build(load_config(_config(tmp_path, transcription={"nodes": 4})),
                       tmp_path / "out", log=None)
-    tr = HermiteSimpson(4, midpoint_controls="linear", block_hessian=True, block_jacobian=True)
+    tr = HermiteSimpson(4, midpoint_controls="linear", block_hessian=True, block_jacobian=True,
+                        compile_derivatives=compiled)
     nlp = tr.transcribe(pred.problem, walk.kinematic_guess(pred))
     lf, lg = ca.MX.sym("lf"), ca.MX.sym("lg", nlp.g.shape[0])
     ref = ca.Function("h", [nlp.x, lf, lg],
@@ -231,6 +237,9 @@ def test_block_derivatives_equal_casadis(tmp_path: Path) -> None:
     J_ref = ca.Function("j", [nlp.x], [ca.jacobian(nlp.g, nlp.x)])(x)
     J = nlp.info["jac_g"](x, np.zeros(0))[1].full()
     assert np.max(np.abs(J - J_ref.full())) <= 1e-12 * np.max(np.abs(J_ref.full()))
+    for name in ("jac_g", "hess_lag"):
+        kinds = {fn.class_name() for fn in nlp.info[name].find_functions()}
+        assert ("External" in kinds) == (compiled == "always")
 
 
 def test_linear_midpoints_are_node_means_except_where_bounds_fix_them(tmp_path: Path) -> None:
@@ -339,3 +348,18 @@ def test_every_free_unknown_enters_the_nlp(tmp_path: Path) -> None:
     nlp.lbx[fixed], nlp.ubx[fixed] = -np.inf, np.inf
     unused = unused_free_unknowns(nlp)
     assert unused and set(unused) <= set(fixed.tolist())
+
+
+def test_walk_ipopt_options_under_the_config_s_own(tmp_path: Path) -> None:
+    """Every walk solves with WALK_IPOPT_OPTIONS (MUMPS's ordering, pivot tolerance and no
+    matching-based permutation); a config's ``solver.ipopt`` entry wins over them."""
+    pred = walk.build(load_config(_config(tmp_path)), tmp_path / "out", log=None)
+    options = pred.study.solver.options
+    assert {k: options[k] for k in walk.WALK_IPOPT_OPTIONS} == walk.WALK_IPOPT_OPTIONS
+    assert options["mumps_permuting_scaling"] == 0
+    (tmp_path / "own").mkdir()
+    own = write_config(tmp_path / "own", sagittal_walk_data(NODES, solver={
+        **SMALL_WALK_SOLVER, "ipopt": {"mumps_permuting_scaling": 7}}))
+    mine = walk.build(load_config(own), tmp_path / "own_out", log=None).study.solver.options
+    assert mine["mumps_permuting_scaling"] == 7
+    assert mine["mumps_pivtol"] == walk.WALK_IPOPT_OPTIONS["mumps_pivtol"]

@@ -19,6 +19,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+from collections.abc import Callable
 from functools import cache
 from pathlib import Path
 
@@ -66,7 +67,8 @@ def generate_source(f: ca.Function, derivative_order: int = 1) -> str:
 
 
 def compile_function(f: ca.Function, *, cache_dir: Path | str | None = None,
-                     opt_level: str = "-O1", derivative_order: int = 1) -> ca.Function:
+                     opt_level: str = "-O1", derivative_order: int = 1,
+                     on_build: Callable[[Path], None] | None = None) -> ca.Function:
     """Compiled ``casadi.external`` equal to ``f``, with its Jacobian ``jac_<name>`` inside.
 
     Args:
@@ -76,6 +78,8 @@ def compile_function(f: ca.Function, *, cache_dir: Path | str | None = None,
             faster than ``-O2``/``-O3`` and runs them about as fast.
         derivative_order: 0 (f only), 1 (+ ``jac_<name>``, what an NLP Jacobian needs) or 2
             (+ ``jac_jac_<name>``, for exact Hessians through the external; large).
+        on_build: called with the library's path just before the compiler runs (not when
+            the library is cached): to tell the user about a wait.
 
     A second call with the same function and flags loads the cached library and compiles
     nothing.
@@ -94,6 +98,8 @@ def compile_function(f: ca.Function, *, cache_dir: Path | str | None = None,
     folder.mkdir(parents=True, exist_ok=True)
     library = folder / f"{f.name()}_{key[:20]}.so"
     if not library.is_file():
+        if on_build is not None:
+            on_build(library)
         _build(source, library, cc, flags)
     return ca.external(f.name(), str(library))
 

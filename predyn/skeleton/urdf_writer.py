@@ -11,7 +11,6 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
-from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
@@ -19,6 +18,15 @@ from predyn.skeleton.anthropometry import MassPiece
 from predyn.skeleton.skeleton import twin_name
 
 _SNAP = 1e-13  # |x| below this prints as 0 (round-off of sums that cancel exactly in theory)
+
+
+def quoteattr(value: str) -> str:
+    """``value`` as a double-quoted XML attribute. (Written out rather than taken from
+    ``xml.sax.saxutils``, whose import pulls in urllib, http and email: 50 ms of every run.)"""
+    for raw, escaped in (("&", "&amp;"), ("<", "&lt;"), (">", "&gt;"), ('"', "&quot;"),
+                         ("\n", "&#10;"), ("\r", "&#13;"), ("\t", "&#9;")):
+        value = value.replace(raw, escaped)
+    return f'"{value}"'
 
 
 def fmt(x: float) -> str:

@@ -21,6 +21,8 @@ of what it compares (eq. 13), so that IPOPT sees O(1) numbers.
 
 from __future__ import annotations
 
+from typing import TextIO
+
 import casadi as ca
 import numpy as np
 
@@ -337,6 +339,11 @@ class HermiteSimpson(Transcription):
         block_hessian: likewise the Hessian of the Lagrangian, from the per-point Hessians
             of those functions weighted by their multipliers. The same matrix; CasADi's own
             colouring of the whole NLP pushes ~3 nv directions through every point's RNEA.
+        compile_derivatives: when the per-point derivatives behind ``block_jacobian`` and
+            ``block_hessian`` run as compiled C, cached on disk once per machine
+            (``"auto"``: when they compile in a few seconds, the sagittal walk's; ``"always"``;
+            ``"never"``, the default; :mod:`predyn.transcription.point_blocks`).
+        log: where a compilation is announced before it starts (None: silent).
         scale_guess: where the scales of the unknowns come from (default: the start of
             each solve). The torque scales set the objective's nominal (and a weighted sum's
             term nominals) and the midpoint smoothing's weights, so they change the optimum,
@@ -349,7 +356,8 @@ class HermiteSimpson(Transcription):
                  block_hessian: bool = False, block_jacobian: bool = False,
                  midpoint_smoothing: float = 0.0,
                  torque_scale_floor: float = 1e-3,
-                 scale_guess: GuessProvider | None = None):
+                 scale_guess: GuessProvider | None = None,
+                 compile_derivatives: str = "never", log: TextIO | None = None):
         if nodes < 1:
             raise ValueError("nodes must be >= 1")
         if midpoint_controls not in ("free", "linear"):
@@ -360,6 +368,11 @@ class HermiteSimpson(Transcription):
         self.midpoint_controls = midpoint_controls
         self.block_hessian = block_hessian
         self.block_jacobian = block_jacobian
+        if compile_derivatives not in point_blocks.COMPILE_POLICIES:
+            raise ValueError(f"compile_derivatives must be one of "
+                             f"{point_blocks.COMPILE_POLICIES}, got {compile_derivatives!r}")
+        self.compile_derivatives = compile_derivatives
+        self.log = log
         if midpoint_smoothing < 0:
             raise ValueError(f"midpoint_smoothing must be >= 0, got {midpoint_smoothing}")
         self.midpoint_smoothing = float(midpoint_smoothing)
@@ -488,8 +501,11 @@ class HermiteSimpson(Transcription):
             out["t"] = mesh_c + mesh_d * T
             return out
 
+        log = self.log
         jac_g, hess_lag = point_blocks.derivative_functions(
-            x, f, g, jacobian=self.block_jacobian, hessian=self.block_hessian)
+            x, f, g, jacobian=self.block_jacobian, hessian=self.block_hessian,
+            compiled=self.compile_derivatives,
+            report=None if log is None else lambda line: print(line, file=log, flush=True))
         expandable = not any(problem.dynamics.is_a(kind) for kind in ("External",))
         return NLP(x=x, f=f, g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, x0=x0,
                    constraint_groups=groups, unpack=unpack, expandable=expandable,

@@ -32,6 +32,15 @@ Jacobian is the function's own, so the inverse dynamics' analytical derivatives
 AD of the SX graph (the analytical Jacobian differentiated once more costs far more
 operations on human55: 17 times).
 
+The per-point derivatives depend on the model alone (not on the mesh or the task), so they
+can be compiled to C once per machine (:func:`predyn.dynamics.codegen.compile_function`,
+cached on disk): ``compiled="always"`` does, ``"auto"`` does when an NLP's per-point
+derivatives total at most :data:`AUTO_COMPILE_MAX_INSTRUCTIONS` SX instructions (gcc takes
+~0.3 s per 1000; the sagittal walk's 14.7 k compile in ~4 s, human55's 485 k in ~2.5 min),
+``"never"`` evaluates them in CasADi's SX virtual machine. Compiled, a per-point Hessian of
+the inverse dynamics runs ~9 times faster (sagittal 5.9 -> 0.66 ms over 101 points, human55
+67 -> 7.5 ms over 25; docs/walking.md, Speed).
+
 Only calls of a ``map`` of one SX function with dense inputs are lifted (y holds each
 output's nonzeros); other calls stay in the light graph. A call whose inputs depend on
 another lifted call's outputs is not handled: the functions return None and CasADi's own
@@ -40,12 +49,27 @@ derivatives are used.
 
 from __future__ import annotations
 
+import time
+from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
 
 import casadi as ca
 import numpy as np
 
 from predyn.built_once import BuiltOnce
+from predyn.dynamics.codegen import CompilationError, compile_function
+
+#: When the per-point derivatives are compiled to C (module docstring).
+CompilePolicy = Literal["auto", "always", "never"]
+COMPILE_POLICIES: tuple[str, ...] = ("auto", "always", "never")
+#: ``"auto"`` compiles an NLP's per-point derivatives when they total at most this many SX
+#: instructions: a few seconds of gcc, once per machine (the sagittal walk's 14.7 k: ~4 s).
+AUTO_COMPILE_MAX_INSTRUCTIONS = 20_000
+#: gcc -O1's time per SX instruction (s), measured on the walks' functions (0.24-0.32 ms per
+#: 1000 for the large ones): the estimate the compile message gives.
+COMPILE_S_PER_INSTRUCTION = 3.2e-4
 
 
 @dataclass
@@ -161,6 +185,70 @@ def _cached(kind: str, base: ca.Function, build) -> _PerPoint:  # noqa: ANN001 -
     return _BUILT.get((kind, hash(base)), lambda: build(base))
 
 
+@dataclass(frozen=True)
+class _Compiled:
+    """``per_point``'s function as a loaded C library (``function``), or None where the
+    compiler failed (``error``)."""
+
+    per_point: _PerPoint  # held, so that the cache's key (its base's address) stays its own
+    function: ca.Function | None
+    error: str = ""
+
+
+#: the compiled per-point derivatives loaded in this process, by (kind, base's address)
+_LOADED: BuiltOnce[_Compiled] = BuiltOnce(32)
+
+
+def _compile(pp: _PerPoint, report: Callable[[str], None] | None) -> _Compiled:
+    def announce(library: Path) -> None:
+        if report is not None:
+            n = pp.function.n_instructions()
+            report(f"[compile] {pp.function.name()} ({n} SX instructions) to C, once per "
+                   f"machine (~{max(1, round(n * COMPILE_S_PER_INSTRUCTION))} s): "
+                   f"{library}")
+
+    try:
+        t0 = time.perf_counter()
+        f = compile_function(pp.function, derivative_order=0, on_build=announce)
+        if report is not None and time.perf_counter() - t0 > 1.0:
+            report(f"[compile] {pp.function.name()} done in {time.perf_counter() - t0:.0f} s")
+    except (CompilationError, OSError) as exc:  # no compiler, or no writable cache
+        reason = (str(exc).splitlines() or [type(exc).__name__])[0]
+        if report is not None:
+            report(f"[compile] {pp.function.name()} not compiled ({reason}); it runs in "
+                   "CasADi's SX machine")
+        return _Compiled(pp, None, reason)
+    if f.sparsity_out(0) != pp.function.sparsity_out(0):  # the library is not this function
+        return _Compiled(pp, None, f"{pp.function.name()}: the library's pattern differs")
+    return _Compiled(pp, f)
+
+
+def _per_point_function(kind: str, pp: _PerPoint, compiled: bool,
+                        report: Callable[[str], None] | None) -> ca.Function:
+    """``pp``'s function: compiled (when asked and the compiler worked) or SX."""
+    if not compiled:
+        return pp.function
+    c = _LOADED.get((kind, hash(pp.base)), lambda: _compile(pp, report))
+    return c.function if c.function is not None else pp.function
+
+
+def _per_points(calls: list[_Call], hessian: bool) -> list[tuple[str, _PerPoint]]:
+    """The per-point derivative functions the assembled derivatives of ``calls`` use."""
+    out = [("jacobian", _cached("jacobian", c.base, _point_jacobian)) for c in calls]
+    if hessian:
+        out += [("hessian", _cached("hessian", c.base, _point_hessian)) for c in calls]
+    return out
+
+
+def compile_decision(calls_instructions: int, policy: str) -> bool:
+    """Whether per-point derivatives of ``calls_instructions`` SX instructions in all are
+    compiled under ``policy`` (:data:`COMPILE_POLICIES`)."""
+    if policy not in COMPILE_POLICIES:
+        raise ValueError(f"compiled: expected one of {COMPILE_POLICIES}, got {policy!r}")
+    return policy == "always" or (policy == "auto"
+                                  and calls_instructions <= AUTO_COMPILE_MAX_INSTRUCTIONS)
+
+
 def _point_jacobian(base: ca.Function) -> _PerPoint:
     """The per-point Jacobian of ``base``'s outputs' nonzeros w.r.t. its stacked inputs.
 
@@ -195,23 +283,28 @@ def _point_hessian(base: ca.Function) -> _PerPoint:
                      n_in, n_in)
 
 
-def _jacobian_blocks(call: _Call, u_values: list[ca.MX]) -> ca.MX:
+def _jacobian_blocks(call: _Call, u_values: list[ca.MX], compiled: bool = False,
+                     report: Callable[[str], None] | None = None) -> ca.MX:
     """D_c: the call's per-point Jacobians on the diagonal (stacked outputs x inputs)."""
     jac = _cached("jacobian", call.base, _point_jacobian)
-    return _block_diagonal(jac.function.map(call.points)(*u_values), jac.pattern, jac.rows,
+    fun = _per_point_function("jacobian", jac, compiled, report)
+    return _block_diagonal(fun.map(call.points)(*u_values), jac.pattern, jac.rows,
                            jac.cols, call.points)
 
 
-def _hessian_blocks(call: _Call, u_values: list[ca.MX], weights: ca.MX) -> ca.MX:
+def _hessian_blocks(call: _Call, u_values: list[ca.MX], weights: ca.MX,
+                    compiled: bool = False,
+                    report: Callable[[str], None] | None = None) -> ca.MX:
     """B_c: the per-point Hessians of weights_j^T F(u_j) on the diagonal (inputs x inputs);
     ``weights`` is the call's part of dLambda/dy (its outputs' nonzeros stacked)."""
     hess = _cached("hessian", call.base, _point_hessian)
+    fun = _per_point_function("hessian", hess, compiled, report)
     n_out = [call.base.nnz_out(i) for i in range(call.base.n_out())]
     # dLambda/dy holds output a's point j at offset_a M + k + n_a j: per point, stacked
     W = ca.vertcat(*[ca.reshape(p, n, call.points) for p, n in zip(
         ca.vertsplit(weights, (np.concatenate([[0], np.cumsum(n_out)]) * call.points)
                      .astype(int).tolist()), n_out, strict=True)])
-    return _block_diagonal(hess.function.map(call.points)(*u_values, W), hess.pattern,
+    return _block_diagonal(fun.map(call.points)(*u_values, W), hess.pattern,
                            hess.rows, hess.cols, call.points)
 
 
@@ -245,24 +338,37 @@ def _slices(calls: list[_Call], size) -> list[slice]:  # noqa: ANN001 - size of 
 
 
 def derivative_functions(x: ca.MX, f: ca.MX, g: ca.MX, jacobian: bool = True,
-                         hessian: bool = True) -> tuple[ca.Function | None,
-                                                        ca.Function | None]:
+                         hessian: bool = True, compiled: CompilePolicy = "never",
+                         report: Callable[[str], None] | None = None,
+                         ) -> tuple[ca.Function | None, ca.Function | None]:
     """(``jac_g``, ``hess_lag``) of the NLP (x, f, g) assembled from per-point blocks
     (module docstring), as IPOPT takes them: ``jac_g(x, p) -> (g, jac_g_x)`` and
     ``hess_lag(x, p, lam_f, lam_g) -> triu(H)``; either is None when not asked for, when
     there is no mapped call to lift or (the Hessian) when the calls' inputs are not linear
-    in x. One lift of the graph serves both."""
+    in x. One lift of the graph serves both.
+
+    ``compiled``: when the per-point derivatives run as compiled C (module docstring; where
+    the compiler fails, they stay SX). ``report``: told, before it starts, of each
+    compilation (not of a library found in the cache)."""
     lifted = _lift(x, [f, g]) if (jacobian or hessian) else None
     if lifted is None:
         return None, None
     nx = x.shape[0]
     du_dx = ca.jacobian(lifted.u, x)
+    linear_u = not ca.depends_on(du_dx, x)
+    hessian = hessian and linear_u
+    use_c = compile_decision(sum(pp.function.n_instructions() for _, pp in {
+        (kind, hash(pp.base)): (kind, pp) for kind, pp in _per_points(lifted.calls, hessian)
+    }.values()), compiled)
     xs = ca.MX.sym("x", nx)
     y, per_call = _evaluate(lifted, xs)
-    U = ca.Function("du_dx", [x], [du_dx])(xs)
+    # the inputs are linear in x for the Hessian, so dU/dx is a constant: no call for it
+    U = (ca.MX(ca.Function("du_dx", [x], [du_dx])(np.zeros(nx))) if linear_u
+         else ca.Function("du_dx", [x], [du_dx])(xs))
     y_of = _slices(lifted.calls, lambda c: sum(o.nnz() for o in c.outputs))
     u_of = _slices(lifted.calls, lambda c: sum(i.numel() for i in c.inputs))
-    D = [_jacobian_blocks(c, v) for c, v in zip(lifted.calls, per_call, strict=True)]
+    D = [_jacobian_blocks(c, v, use_c, report)
+         for c, v in zip(lifted.calls, per_call, strict=True)]
     jac = hess = None
     if jacobian:
         g_lifted = lifted.exprs[1]
@@ -281,7 +387,7 @@ def derivative_functions(x: ca.MX, f: ca.MX, g: ca.MX, jacobian: bool = True,
             J = gx
         jac = ca.Function("nlp_jac_g", [xs, ca.MX.sym("p", 0)], [g_value, J], ["x", "p"],
                           ["g", "jac_g_x"])
-    if hessian and not ca.depends_on(du_dx, x):
+    if hessian:
         ny = lifted.y.shape[0]
         lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.shape[0])
         lagrangian = lam_f * lifted.exprs[0] + ca.dot(lam_g, lifted.exprs[1])
@@ -291,8 +397,8 @@ def derivative_functions(x: ca.MX, f: ca.MX, g: ca.MX, jacobian: bool = True,
         light = ca.Function("light_lagrangian", [z, lam_f, lam_g], [H_zz, grad_z[nx:]])
         Hzz, mu = light(ca.vertcat(xs, y), lam_f, lam_g)
         Z = ca.vertcat(ca.MX(ca.DM.eye(nx)), ca.mtimes(ca.diagcat(*D), U))  # [I; dy/dx]
-        B = ca.diagcat(*[_hessian_blocks(call, vals, mu[sl]) for call, vals, sl in zip(
-            lifted.calls, per_call, y_of, strict=True)])
+        B = ca.diagcat(*[_hessian_blocks(call, vals, mu[sl], use_c, report)
+                         for call, vals, sl in zip(lifted.calls, per_call, y_of, strict=True)])
         H = ca.mtimes(Z.T, ca.mtimes(Hzz, Z)) + ca.mtimes(U.T, ca.mtimes(B, U))
         hess = ca.Function("hess_lag", [xs, ca.MX.sym("p", 0), lam_f, lam_g], [ca.triu(H)],
                            ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])

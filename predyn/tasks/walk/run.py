@@ -100,8 +100,13 @@ from predyn.transcription.hermite_simpson import interpolate_quadratic
 #: instead of IPOPT's 1e-6: with the smaller one the factors of the walks' ill-conditioned
 #: KKT systems are too inaccurate for IPOPT's iterative refinement, which then refactorizes
 #: with a larger tolerance and, failing again, treats the system as singular (two more
-#: factorizations each time); measured in docs/walking.md (Speed).
-WALK_IPOPT_OPTIONS: dict[str, object] = {"mumps_pivot_order": 5, "mumps_pivtol": 1e-4}
+#: factorizations each time); measured in docs/walking.md (Speed). No permutation or scaling
+#: from a maximum weighted matching before the analysis (``mumps_permuting_scaling`` 0,
+#: MUMPS's ICNTL(6), instead of IPOPT's 7): measured, each factorization takes ~30 % less
+#: time (55-DOF walk 0.40 -> 0.28 s, the sagittal walk at 50 intervals 0.039 -> 0.029 s)
+#: with no more factorizations per iteration (docs/walking.md, Speed).
+WALK_IPOPT_OPTIONS: dict[str, object] = {"mumps_pivot_order": 5, "mumps_pivtol": 1e-4,
+                                         "mumps_permuting_scaling": 0}
 
 
 @dataclass
@@ -324,7 +329,10 @@ def build(cfg: WalkConfig, out: Path | None = None,
                                           block_hessian=cfg.transcription.block_hessian,
                                           block_jacobian=cfg.transcription.block_jacobian,
                                           midpoint_smoothing=cfg.transcription.midpoint_smoothing,
-                                          torque_scale_floor=cfg.transcription.torque_scale_floor),
+                                          torque_scale_floor=cfg.transcription.torque_scale_floor,
+                                          compile_derivatives=(
+                                              cfg.transcription.compile_derivatives),
+                                          log=log),
                   IpoptSolver(tolerance=s.tolerance, max_iterations=s.max_iterations,
                               hessian=s.hessian, progress_every=s.progress_every if log else 0,
                               # with the block Hessian, expanding f and g to SX costs more

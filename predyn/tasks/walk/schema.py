@@ -169,6 +169,10 @@ class WalkTranscriptionConfig(TranscriptionConfigBase):
     #: matrices, cheaper; see HermiteSimpson)
     block_hessian: Flag = True
     block_jacobian: Flag = True
+    #: run those per-point derivatives as compiled C, cached on disk once per machine:
+    #: "auto" when they compile in a few seconds (the sagittal model's, ~4 s; human55's take
+    #: ~2.5 min), "always", "never" (HermiteSimpson's compile_derivatives)
+    compile_derivatives: Literal["auto", "always", "never"] = "auto"
     #: least scale of each torque and its equation-of-motion row, as a fraction of the
     #: torque limit (HermiteSimpson's torque_scale_floor)
     torque_scale_floor: Annotated[Real, Field(ge=1e-3, le=1.0)] = 1e-3
