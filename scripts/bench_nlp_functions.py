@@ -3,7 +3,7 @@
 Usage::
 
     OMP_NUM_THREADS=1 python scripts/bench_nlp_functions.py [CONFIG] [--nodes N] [--cold]
-        [--repeat R] [--compile]
+        [--repeat R] [--compile] [--per-point]
 
 Builds the walk of CONFIG (default ``configs/walk_sagittal.yaml``; ``--nodes`` changes its
 mesh) as ``predyn predict`` would, up to the first NLP handed to IPOPT (a 55-DOF config
@@ -17,9 +17,13 @@ solving it times, at the NLP's start x0, CasADi's functions of that NLP as IPOPT
   Lagrangian by its own colouring of the graph;
 * ``sx``: the same NLP with ``expand: True``: f and g expanded to SX before CasADi builds
   both;
-* ``blocks`` (as predyn solves, ``transcription: {block_jacobian, block_hessian}``): both
-  assembled from the per-point derivatives of the mapped functions
-  (:mod:`predyn.transcription.point_blocks`);
+* ``blocks`` (``transcription: {block_jacobian, block_hessian}``, as predyn solves with
+  ``compile_derivatives: never``): both assembled from the per-point derivatives of the
+  mapped functions (:mod:`predyn.transcription.point_blocks`), those in CasADi's SX machine;
+* ``blocks-c``: the same with the per-point derivatives compiled (``compile_derivatives:
+  always``; as predyn solves the sagittal walk by default). Its set-up counts loading the
+  libraries from predyn's cache, or compiling them when the cache has none (the sagittal
+  model's ~3 s, human55's ~2.5 min, once per machine);
 * ``compiled`` (``--compile``, slow: minutes): the SX Jacobian of g generated as C and
   compiled with gcc ``-O1`` (``predyn.dynamics.codegen``'s flags), loaded back.
 
@@ -28,7 +32,8 @@ costs; for ``blocks`` also building the two assembled functions, which the trans
 does; for ``compiled`` the C generation and the compiler), the wall time per call of
 ``nlp_jac_g`` and ``nlp_hess_l`` (mean of ``--repeat`` calls after one warm-up call), with
 the ratio against ``mx``, and the largest difference of each matrix from ``mx``'s. Prints a
-table and, last, one JSON line.
+table and, last, one JSON line. ``--per-point`` adds a table of each per-point derivative
+function mapped over the NLP's points, in the SX machine against compiled (ms per call).
 """
 
 from __future__ import annotations
@@ -121,6 +126,33 @@ def compiled(jac_g: ca.Function, folder: Path) -> tuple[ca.Function, float]:
     return ext, time.perf_counter() - t0
 
 
+def per_point_table(nlp, repeat: int) -> list[dict[str, object]]:  # noqa: ANN001 - an NLP
+    """Per distinct per-point derivative function of the NLP's assembled derivatives, mapped
+    over its points: the wall time of a call in the SX machine and compiled (s), at a random
+    point, and the largest difference of the two outputs."""
+    from predyn.transcription import point_blocks
+
+    lifted = point_blocks._lift(nlp.x, [nlp.f, nlp.g])
+    rows, seen = [], set()
+    rng = np.random.default_rng(0)
+    for call in lifted.calls:
+        for kind, pp in point_blocks._per_points([call], True):
+            if (kind, hash(pp.base)) in seen:
+                continue
+            seen.add((kind, hash(pp.base)))
+            compiled = point_blocks._per_point_function(kind, pp, True, None)
+            sx, c = pp.function.map(call.points), compiled.map(call.points)
+            args = [rng.normal(size=(pp.function.size1_in(i), call.points))
+                    for i in range(pp.function.n_in())]
+            rows.append({"function": pp.function.name(), "points": call.points,
+                         "instructions": pp.function.n_instructions(),
+                         "compiled": compiled.class_name() == "External",
+                         "sx_s": per_call(sx, args, repeat), "c_s": per_call(c, args, repeat),
+                         "max_abs_diff": float(np.max(np.abs(
+                             ca.DM(sx(*args)).full() - ca.DM(c(*args)).full())))})
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("config", nargs="?", type=Path,
@@ -129,6 +161,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cold", action="store_true", help="a 55-DOF config: the sagittal stage")
     ap.add_argument("--repeat", type=int, default=20)
     ap.add_argument("--compile", action="store_true", help="also the compiled Jacobian (slow)")
+    ap.add_argument("--per-point", action="store_true",
+                    help="also each per-point derivative, SX against compiled")
     args = ap.parse_args(argv)
     from predyn.transcription import point_blocks
 
@@ -140,13 +174,22 @@ def main(argv: list[str] | None = None) -> int:
     hessians: dict[str, ca.DM] = {}
     jac_sx = None
     casadis = dataclasses.replace(nlp, info={**nlp.info, "jac_g": None, "hess_lag": None})
+    blocks = {}
+    for name, policy in (("blocks", "never"), ("blocks-c", "always")):
+        # built with the NLP: their set-up is the transcription's
+        t0 = time.perf_counter()
+        jac_g, hess_lag = point_blocks.derivative_functions(nlp.x, nlp.f, nlp.g,
+                                                            compiled=policy)
+        blocks[name] = (dataclasses.replace(nlp, info={**nlp.info, "jac_g": jac_g,
+                                                      "hess_lag": hess_lag}),
+                        time.perf_counter() - t0)
     for name, variant, expand in (("mx", casadis, False), ("sx", casadis, True),
-                                  ("blocks", nlp, False)):
+                                  ("blocks", None, False), ("blocks-c", None, False)):
+        extra = 0.0
+        if variant is None:
+            variant, extra = blocks[name]
         s, setup = nlpsol_of(variant, solver, expand)
-        if name == "blocks":  # built with the NLP: their set-up is the transcription's
-            t0 = time.perf_counter()
-            point_blocks.derivative_functions(nlp.x, nlp.f, nlp.g)
-            setup += time.perf_counter() - t0
+        setup += extra
         jac, hess = s.get_function("nlp_jac_g"), s.get_function("nlp_hess_l")
         rows[name] = {"setup_s": setup, "jac_g_s": per_call(jac, [x0, []], args.repeat),
                       "hess_l_s": per_call(hess, [x0, [], 1.0, lam_g], args.repeat)}
@@ -170,6 +213,7 @@ def main(argv: list[str] | None = None) -> int:
         if name in hessians:
             r["hess_l_max_abs_diff_vs_mx"] = float(ca.mmax(ca.fabs(hessians[name]
                                                                    - hessians["mx"])))
+    points = per_point_table(nlp, args.repeat) if args.per_point else []
     ref = rows["mx"]
     print(f"{args.config.name}: {nlp.x.shape[0]} variables, {nlp.g.shape[0]} constraints; "
           f"the MX Jacobian: {sweep['operations']} operations, forward directions "
@@ -180,6 +224,12 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{name:10s} {r['setup_s']:9.2f} {1e3 * r['jac_g_s']:9.2f} "
               f"{r['jac_g_s'] / ref['jac_g_s']:6.3f} {1e3 * r['hess_l_s']:10.2f} "
               f"{r['hess_l_s'] / ref['hess_l_s']:6.3f}")
+    if points:
+        print(f"{'per-point function':34s} {'points':>6s} {'SX instr':>9s} {'SX ms':>8s} "
+              f"{'C ms':>8s} {'ratio':>6s}")
+        for r in points:
+            print(f"{r['function']:34s} {r['points']:6d} {r['instructions']:9d} "
+                  f"{1e3 * r['sx_s']:8.3f} {1e3 * r['c_s']:8.3f} {r['c_s'] / r['sx_s']:6.3f}")
     print(json.dumps({"config": str(args.config), "nodes": args.nodes, "cold": args.cold,
                       "n_variables": int(nlp.x.shape[0]), "n_constraints": int(nlp.g.shape[0]),
                       "omp_num_threads": os.environ.get("OMP_NUM_THREADS"),
@@ -189,7 +239,7 @@ def main(argv: list[str] | None = None) -> int:
                                            "hess_l": (None if np.isnan(r["hess_l_s"])
                                                       else r["hess_l_s"] / ref["hess_l_s"])}
                                        for k, r in rows.items()},
-                      "mx_jacobian": sweep}))
+                      "mx_jacobian": sweep, "per_point": points}))
     return 0
 
 

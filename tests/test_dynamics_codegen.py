@@ -119,3 +119,19 @@ def test_on_build_is_told_of_a_compilation_only(tau_fn, tmp_path):
     compile_function(tau_fn, cache_dir=tmp_path, derivative_order=0, on_build=built.append)
     compile_function(tau_fn, cache_dir=tmp_path, derivative_order=0, on_build=built.append)
     assert len(built) == 1 and built[0].parent == tmp_path and built[0].suffix == ".so"
+
+
+def test_a_key_names_the_library_and_spares_the_code_generation(tau_fn, tmp_path, monkeypatch):
+    first = compile_function(tau_fn, cache_dir=tmp_path, derivative_order=0, key="v1")
+    assert len(list(tmp_path.glob("*.so"))) == 1
+
+    def fail(*args, **kwargs):
+        raise AssertionError("generated the C again")
+
+    monkeypatch.setattr(codegen, "generate_source", fail)
+    again = compile_function(tau_fn, cache_dir=tmp_path, derivative_order=0, key="v1")
+    q = np.full(tau_fn.size1_in(0), 0.3)
+    np.testing.assert_allclose(np.array(again(q, q, q)), np.array(first(q, q, q)))
+    monkeypatch.undo()
+    compile_function(tau_fn, cache_dir=tmp_path, derivative_order=0, key="v2")
+    assert len(list(tmp_path.glob("*.so"))) == 2  # another key, another library

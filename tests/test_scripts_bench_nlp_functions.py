@@ -1,5 +1,5 @@
 """scripts/bench_nlp_functions.py: the NLP's Jacobian timed as IPOPT gets it: CasADi's MX
-and SX, and assembled from per-point blocks."""
+and SX, and assembled from per-point blocks (SX and compiled)."""
 
 from __future__ import annotations
 
@@ -25,10 +25,15 @@ def test_both_variants_time_the_same_jacobian_of_the_walk_s_first_nlp(tmp_path, 
     # (12 intervals: on a smaller NLP CasADi's Jacobian calls no mapped function in forward
     # mode, and the sweep below would have nothing to show)
     config = write_config(tmp_path, sagittal_walk_data(12, solver=SMALL_WALK_SOLVER))
-    assert _bench().main([str(config), "--repeat", "1"]) == 0
+    assert _bench().main([str(config), "--repeat", "1", "--per-point"]) == 0
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert out["n_variables"] > 0 and out["n_constraints"] > 0
-    assert set(out["variants"]) == {"mx", "sx", "blocks"}
+    assert set(out["variants"]) == {"mx", "sx", "blocks", "blocks-c"}
+    # each per-point derivative, in the SX machine and compiled: the same outputs
+    names = {r["function"] for r in out["per_point"]}
+    assert {"jac_inverse_dynamics", "hess_inverse_dynamics"} <= names
+    for r in out["per_point"]:
+        assert r["compiled"] and r["sx_s"] > 0 and r["c_s"] > 0 and r["max_abs_diff"] < 1e-9
     for row in out["variants"].values():
         assert row["setup_s"] > 0 and row["jac_g_s"] > 0 and row["hess_l_s"] > 0
         # the expanded NLP's and the assembled Jacobians and Hessians are the same

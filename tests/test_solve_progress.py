@@ -44,11 +44,20 @@ def test_plain_lines_name_the_stage_and_end_on_the_summarys_objective(pendulum, 
     rows = [r.split() for r in log2.getvalue().splitlines()[3:]]
     assert f"expected iterations: {first.iterations}" in log2.getvalue()
     assert any(r[-1].startswith("~") for r in rows[1:-1] if int(r[0]) > 0)
+    # another stage's solve of an NLP of the same size (a cold solve after a warm start of
+    # the same walk) does not take that count for its own
+    log3 = io.StringIO()
+    other = _study(pendulum, log3)
+    other.name = "another stage"
+    other.solve()
+    assert "expected iterations: ? (no earlier solve)" in log3.getvalue()
 
 
 def _nlp_key(header: str) -> str:
-    """'[title] 244 variables, 182 constraints' -> the record's key."""
-    return header.split("] ", 1)[1]
+    """'[title] 244 variables, 182 constraints' -> the record's key: the title and the
+    NLP's size."""
+    title, size = header[1:].split("] ", 1)
+    return f"{title} · {size}"
 
 
 def test_terminal_gets_a_bar_with_remaining_time(cache) -> None:

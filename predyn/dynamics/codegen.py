@@ -4,9 +4,10 @@
 is where ``casadi.external`` looks for the derivative), compiles it with
 ``gcc -shared -fPIC -O1``, and loads it back as an external Function with f's signature. The
 library lives in ``cache_dir`` (default ``$PREDYN_CACHE_DIR`` or ``~/.cache/predyn``) under a
-name carrying the sha256 of the C source, the compiler and its flags, so the same function is
-compiled once per machine; files are written to a temporary name and renamed into place, so
-concurrent processes never load a half-written library.
+name carrying the sha256 of the C source (or of a caller's fingerprint of the function,
+``key``), the compiler and its flags, so the same function is compiled once per machine;
+files are written to a temporary name and renamed into place, so concurrent processes never
+load a half-written library.
 
 Compile the dynamics, not the optimization problem: an NLP's own code is large, changes with
 every problem, and IPOPT spends its time in the linear solver anyway.
@@ -68,7 +69,8 @@ def generate_source(f: ca.Function, derivative_order: int = 1) -> str:
 
 def compile_function(f: ca.Function, *, cache_dir: Path | str | None = None,
                      opt_level: str = "-O1", derivative_order: int = 1,
-                     on_build: Callable[[Path], None] | None = None) -> ca.Function:
+                     on_build: Callable[[Path], None] | None = None,
+                     key: str | None = None) -> ca.Function:
     """Compiled ``casadi.external`` equal to ``f``, with its Jacobian ``jac_<name>`` inside.
 
     Args:
@@ -80,6 +82,10 @@ def compile_function(f: ca.Function, *, cache_dir: Path | str | None = None,
             (+ ``jac_jac_<name>``, for exact Hessians through the external; large).
         on_build: called with the library's path just before the compiler runs (not when
             the library is cached): to tell the user about a wait.
+        key: a fingerprint of everything ``f``'s code follows from, to name the library by
+            instead of its generated C, which is then generated only when the library is
+            missing (for functions whose C takes seconds to generate: a per-point Hessian of
+            human55's dynamics, 327 k instructions, ~1 s). The caller answers for it.
 
     A second call with the same function and flags loads the cached library and compiles
     nothing.
@@ -92,15 +98,18 @@ def compile_function(f: ca.Function, *, cache_dir: Path | str | None = None,
         raise ValueError(f"derivative_order must be 0, 1 or 2, got {derivative_order}")
     cc, version = _compiler()
     flags = [*BASE_FLAGS, opt_level]
-    source = generate_source(f, derivative_order)
-    key = hashlib.sha256("\n".join([source, cc, version, *flags]).encode()).hexdigest()
+    source = generate_source(f, derivative_order) if key is None else None
+    digest = hashlib.sha256("\n".join([
+        source if key is None else f"key {derivative_order} {key}", cc, version, *flags,
+    ]).encode()).hexdigest()
     folder = Path(cache_dir).expanduser() if cache_dir is not None else default_cache_dir()
     folder.mkdir(parents=True, exist_ok=True)
-    library = folder / f"{f.name()}_{key[:20]}.so"
+    library = folder / f"{f.name()}_{digest[:20]}.so"
     if not library.is_file():
         if on_build is not None:
             on_build(library)
-        _build(source, library, cc, flags)
+        _build(source if source is not None else generate_source(f, derivative_order),
+               library, cc, flags)
     return ca.external(f.name(), str(library))
 
 

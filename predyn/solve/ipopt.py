@@ -218,7 +218,10 @@ class IpoptSolver:
         (``warm_start_init_point``), which a start from a solution needs to stay there."""
         stream = self.stream if self.stream is not None else sys.stdout
         display = Progress(stream, self.progress_every, self.title,
-                           key=f"{nlp.x.shape[0]} variables, {nlp.g.shape[0]} constraints") \
+                           # the title too: a warm start's few iterations are no estimate
+                           # for a cold solve of the same NLP
+                           key=f"{self.title} · {nlp.x.shape[0]} variables, "
+                               f"{nlp.g.shape[0]} constraints") \
             if self.progress_every else None
         progress = _Progress(nlp, display)
         ipopt = {"tol": self.tolerance, "max_iter": self.max_iterations, "print_level": 0,

@@ -3,10 +3,11 @@ time and an estimate of what is left.
 
 On a terminal a ``tqdm`` bar (one line, redrawn); elsewhere (a log file, a pipe, CI) plain
 lines every ``every`` iterations. IPOPT does not know in advance how many iterations it needs,
-so the estimate of the remaining time comes from the last solve of an NLP of the same size on
-this machine (its iteration count is kept in ``$PREDYN_CACHE_DIR/iterations.json``): the
-remaining time is (expected - done) iterations at the mean time per iteration so far. Without
-such a record the display says so ("?") rather than guess.
+so the estimate of the remaining time comes from the last solve of the same title (stage,
+start and measure) and NLP size on this machine (its iteration count is kept in
+``$PREDYN_CACHE_DIR/iterations.json``): the remaining time is (expected - done) iterations
+at the mean time per iteration so far. Without such a record the display says so ("?")
+rather than guess.
 """
 
 from __future__ import annotations

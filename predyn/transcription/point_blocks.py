@@ -49,6 +49,7 @@ derivatives are used.
 
 from __future__ import annotations
 
+import hashlib
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -67,6 +68,10 @@ COMPILE_POLICIES: tuple[str, ...] = ("auto", "always", "never")
 #: ``"auto"`` compiles an NLP's per-point derivatives when they total at most this many SX
 #: instructions: a few seconds of gcc, once per machine (the sagittal walk's 14.7 k: ~4 s).
 AUTO_COMPILE_MAX_INSTRUCTIONS = 20_000
+#: Version of how the per-point derivatives are built from their base function: part of the
+#: compiled libraries' cache key (with the base's serialization and CasADi's version), so a
+#: change to _point_jacobian or _point_hessian must raise it.
+PER_POINT_FORMAT = 1
 #: gcc -O1's time per SX instruction (s), measured on the walks' functions (0.24-0.32 ms per
 #: 1000 for the large ones): the estimate the compile message gives.
 COMPILE_S_PER_INSTRUCTION = 3.2e-4
@@ -199,7 +204,14 @@ class _Compiled:
 _LOADED: BuiltOnce[_Compiled] = BuiltOnce(32)
 
 
-def _compile(pp: _PerPoint, report: Callable[[str], None] | None) -> _Compiled:
+def _library_key(kind: str, pp: _PerPoint) -> str:
+    """What a per-point derivative's code follows from: its kind, how it is built
+    (:data:`PER_POINT_FORMAT`), CasADi's version and the base function (serialized)."""
+    base = hashlib.sha256(pp.base.serialize().encode()).hexdigest()
+    return f"{kind} format {PER_POINT_FORMAT} casadi {ca.__version__} base {base}"
+
+
+def _compile(kind: str, pp: _PerPoint, report: Callable[[str], None] | None) -> _Compiled:
     def announce(library: Path) -> None:
         if report is not None:
             n = pp.function.n_instructions()
@@ -209,7 +221,10 @@ def _compile(pp: _PerPoint, report: Callable[[str], None] | None) -> _Compiled:
 
     try:
         t0 = time.perf_counter()
-        f = compile_function(pp.function, derivative_order=0, on_build=announce)
+        # keyed by what the function follows from, not its C: generating the C of human55's
+        # per-point Hessians only to look them up would take ~1.2 s in every process
+        f = compile_function(pp.function, derivative_order=0, on_build=announce,
+                             key=_library_key(kind, pp))
         if report is not None and time.perf_counter() - t0 > 1.0:
             report(f"[compile] {pp.function.name()} done in {time.perf_counter() - t0:.0f} s")
     except (CompilationError, OSError) as exc:  # no compiler, or no writable cache
@@ -228,7 +243,7 @@ def _per_point_function(kind: str, pp: _PerPoint, compiled: bool,
     """``pp``'s function: compiled (when asked and the compiler worked) or SX."""
     if not compiled:
         return pp.function
-    c = _LOADED.get((kind, hash(pp.base)), lambda: _compile(pp, report))
+    c = _LOADED.get((kind, hash(pp.base)), lambda: _compile(kind, pp, report))
     return c.function if c.function is not None else pp.function
 
 
