@@ -33,5 +33,12 @@ class BuiltOnce(Generic[T]):
             self._items.popitem(last=False)
         return built
 
+    def put(self, key: Hashable, value: T) -> None:
+        """Keep ``value`` under ``key`` (replacing what was there), as the most recent."""
+        self._items[key] = value
+        self._items.move_to_end(key)
+        if len(self._items) > self.size:
+            self._items.popitem(last=False)
+
     def items(self) -> ItemsView[Hashable, T]:
         return self._items.items()

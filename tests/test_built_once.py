@@ -26,3 +26,13 @@ def test_built_once_per_key_and_the_least_recently_used_goes() -> None:
 def test_a_store_holds_at_least_one() -> None:
     with pytest.raises(ValueError, match="size must be >= 1"):
         BuiltOnce(0)
+
+
+def test_put_replaces_and_counts_as_most_recent() -> None:
+    store: BuiltOnce[int] = BuiltOnce(2)
+    store.get("a", lambda: 1)
+    store.get("b", lambda: 2)
+    store.put("a", 10)  # replaced, and now the most recent
+    store.put("c", 3)   # so "b" goes
+    assert dict(store.items()) == {"a": 10, "c": 3}
+    assert store.get("a", lambda: 99) == 10

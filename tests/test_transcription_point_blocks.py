@@ -163,9 +163,40 @@ def test_a_failing_compiler_leaves_the_sx_functions(monkeypatch) -> None:
 
 def test_compile_decision() -> None:
     limit = point_blocks.AUTO_COMPILE_MAX_INSTRUCTIONS
-    assert point_blocks.compile_decision(limit, "auto")
-    assert not point_blocks.compile_decision(limit + 1, "auto")
-    assert point_blocks.compile_decision(10 * limit, "always")
-    assert not point_blocks.compile_decision(1, "never")
+    assert point_blocks.compile_decision(limit, "auto") is True
+    assert point_blocks.compile_decision(limit + 1, "auto") is None  # what the cache has
+    assert point_blocks.compile_decision(10 * limit, "always") is True
+    assert point_blocks.compile_decision(1, "never") is False
     with pytest.raises(ValueError, match="compiled: expected one of"):
         point_blocks.compile_decision(1, "sometimes")
+
+
+def _uses_libraries(*functions: ca.Function) -> bool:
+    return any(fn.class_name() == "External" for f in functions for fn in f.find_functions())
+
+
+def test_auto_above_its_limit_uses_only_the_libraries_the_cache_has(tmp_path,
+                                                                    monkeypatch) -> None:
+    """Too large to compile on the way ("auto" above AUTO_COMPILE_MAX_INSTRUCTIONS): SX until
+    one run with "always" has filled the cache, the libraries from then on (in a new process
+    too), and no compilation announced for them."""
+    from predyn.built_once import BuiltOnce
+
+    monkeypatch.setenv("PREDYN_CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(point_blocks, "AUTO_COMPILE_MAX_INSTRUCTIONS", 0)
+    x, f, g = _nlp()
+    told: list[str] = []
+    assert not _uses_libraries(*point_blocks.derivative_functions(x, f, g, compiled="auto",
+                                                                  report=told.append))
+    assert not told and not list(tmp_path.glob("*.so"))
+    assert _uses_libraries(*point_blocks.derivative_functions(x, f, g, compiled="always",
+                                                              report=told.append))
+    assert len(told) == 4  # compiled now
+    monkeypatch.setattr(point_blocks, "_LOADED", BuiltOnce(32))  # as a new process
+    told.clear()
+    jac, hess = point_blocks.derivative_functions(x, f, g, compiled="auto", report=told.append)
+    assert _uses_libraries(jac, hess) and not told
+    x0 = _point(x.shape[0])
+    J_ref = ca.Function("ref", [x], [ca.jacobian(g, x)])(x0).full()
+    assert np.max(np.abs(jac(x0, np.zeros(0))[1].full() - J_ref)) <= 1e-12 * np.max(
+        np.abs(J_ref))

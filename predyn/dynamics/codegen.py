@@ -70,7 +70,8 @@ def generate_source(f: ca.Function, derivative_order: int = 1) -> str:
 def compile_function(f: ca.Function, *, cache_dir: Path | str | None = None,
                      opt_level: str = "-O1", derivative_order: int = 1,
                      on_build: Callable[[Path], None] | None = None,
-                     key: str | None = None) -> ca.Function:
+                     key: str | Callable[[], str] | None = None, tag: str = "",
+                     build: bool = True) -> ca.Function | None:
     """Compiled ``casadi.external`` equal to ``f``, with its Jacobian ``jac_<name>`` inside.
 
     Args:
@@ -85,7 +86,12 @@ def compile_function(f: ca.Function, *, cache_dir: Path | str | None = None,
         key: a fingerprint of everything ``f``'s code follows from, to name the library by
             instead of its generated C, which is then generated only when the library is
             missing (for functions whose C takes seconds to generate: a per-point Hessian of
-            human55's dynamics, 327 k instructions, ~1 s). The caller answers for it.
+            human55's dynamics, 327 k instructions, ~1 s). The caller answers for it. A
+            callable is called only when needed (see ``tag``).
+        tag: a cheap trait of the function, put into the library's name: without ``build``,
+            a cache holding no library of that name and tag is a miss before ``key`` is
+            computed.
+        build: False: only load a library the cache already has; None when it has none.
 
     A second call with the same function and flags loads the cached library and compiles
     nothing.
@@ -96,16 +102,22 @@ def compile_function(f: ca.Function, *, cache_dir: Path | str | None = None,
             "(compile the dynamics, not the NLP)")
     if derivative_order not in (0, 1, 2):
         raise ValueError(f"derivative_order must be 0, 1 or 2, got {derivative_order}")
+    folder = Path(cache_dir).expanduser() if cache_dir is not None else default_cache_dir()
+    stem = f"{f.name()}_{tag}" if tag else f.name()
+    if not build and tag and not any(folder.glob(f"{stem}_*.so")):
+        return None  # (without computing the key)
     cc, version = _compiler()
     flags = [*BASE_FLAGS, opt_level]
     source = generate_source(f, derivative_order) if key is None else None
+    fingerprint = key() if callable(key) else key
     digest = hashlib.sha256("\n".join([
-        source if key is None else f"key {derivative_order} {key}", cc, version, *flags,
-    ]).encode()).hexdigest()
-    folder = Path(cache_dir).expanduser() if cache_dir is not None else default_cache_dir()
-    folder.mkdir(parents=True, exist_ok=True)
-    library = folder / f"{f.name()}_{digest[:20]}.so"
+        source if key is None else f"key {derivative_order} {fingerprint}", cc, version,
+        *flags]).encode()).hexdigest()
+    library = folder / f"{stem}_{digest[:20]}.so"
     if not library.is_file():
+        if not build:
+            return None
+        folder.mkdir(parents=True, exist_ok=True)
         if on_build is not None:
             on_build(library)
         _build(source if source is not None else generate_source(f, derivative_order),

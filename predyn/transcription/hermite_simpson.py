@@ -341,8 +341,9 @@ class HermiteSimpson(Transcription):
             colouring of the whole NLP pushes ~3 nv directions through every point's RNEA.
         compile_derivatives: when the per-point derivatives behind ``block_jacobian`` and
             ``block_hessian`` run as compiled C, cached on disk once per machine
-            (``"auto"``: when they compile in a few seconds, the sagittal walk's; ``"always"``;
-            ``"never"``, the default; :mod:`predyn.transcription.point_blocks`).
+            (``"auto"``: when they compile in a few seconds, the sagittal walk's, else those
+            the cache has; ``"always"``; ``"never"``, the default;
+            :mod:`predyn.transcription.point_blocks`).
         log: where a compilation is announced before it starts (None: silent).
         scale_guess: where the scales of the unknowns come from (default: the start of
             each solve). The torque scales set the objective's nominal (and a weighted sum's

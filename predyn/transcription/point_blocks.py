@@ -36,10 +36,11 @@ The per-point derivatives depend on the model alone (not on the mesh or the task
 can be compiled to C once per machine (:func:`predyn.dynamics.codegen.compile_function`,
 cached on disk): ``compiled="always"`` does, ``"auto"`` does when an NLP's per-point
 derivatives total at most :data:`AUTO_COMPILE_MAX_INSTRUCTIONS` SX instructions (gcc takes
-~0.3 s per 1000; the sagittal walk's 14.7 k compile in ~4 s, human55's 485 k in ~2.5 min),
-``"never"`` evaluates them in CasADi's SX virtual machine. Compiled, a per-point Hessian of
-the inverse dynamics runs ~9 times faster (sagittal 5.9 -> 0.66 ms over 101 points, human55
-67 -> 7.5 ms over 25; docs/walking.md, Speed).
+~0.3 s per 1000; the sagittal walk's 14.7 k compile in ~3 s, human55's 485 k in ~2.5 min)
+and otherwise uses the libraries the cache already has (one run with ``"always"`` fills
+it), ``"never"`` evaluates them in CasADi's SX virtual machine. Compiled, a per-point Hessian of
+the inverse dynamics runs 7-10 times faster (sagittal 4.2 -> 0.56 ms over 101 points,
+human55 52 -> 5.0 ms over 25; ``scripts/bench_nlp_functions.py --per-point``).
 
 Only calls of a ``map`` of one SX function with dense inputs are lifted (y holds each
 output's nonzeros); other calls stay in the light graph. A call whose inputs depend on
@@ -66,7 +67,7 @@ from predyn.dynamics.codegen import CompilationError, compile_function
 CompilePolicy = Literal["auto", "always", "never"]
 COMPILE_POLICIES: tuple[str, ...] = ("auto", "always", "never")
 #: ``"auto"`` compiles an NLP's per-point derivatives when they total at most this many SX
-#: instructions: a few seconds of gcc, once per machine (the sagittal walk's 14.7 k: ~4 s).
+#: instructions: a few seconds of gcc, once per machine (the sagittal walk's 14.7 k: ~3 s).
 AUTO_COMPILE_MAX_INSTRUCTIONS = 20_000
 #: Version of how the per-point derivatives are built from their base function: part of the
 #: compiled libraries' cache key (with the base's serialization and CasADi's version), so a
@@ -193,25 +194,33 @@ def _cached(kind: str, base: ca.Function, build) -> _PerPoint:  # noqa: ANN001 -
 @dataclass(frozen=True)
 class _Compiled:
     """``per_point``'s function as a loaded C library (``function``), or None where the
-    compiler failed (``error``)."""
+    compiler failed or (``built`` False) the cache had no library (then the SX function
+    serves)."""
 
     per_point: _PerPoint  # held, so that the cache's key (its base's address) stays its own
     function: ca.Function | None
-    error: str = ""
+    built: bool = True
 
 
 #: the compiled per-point derivatives loaded in this process, by (kind, base's address)
 _LOADED: BuiltOnce[_Compiled] = BuiltOnce(32)
 
 
+#: sha256 of each base function's serialization, by its address (the pair holds the base)
+_FINGERPRINTS: BuiltOnce[tuple[ca.Function, str]] = BuiltOnce(32)
+
+
 def _library_key(kind: str, pp: _PerPoint) -> str:
     """What a per-point derivative's code follows from: its kind, how it is built
-    (:data:`PER_POINT_FORMAT`), CasADi's version and the base function (serialized)."""
-    base = hashlib.sha256(pp.base.serialize().encode()).hexdigest()
+    (:data:`PER_POINT_FORMAT`), CasADi's version and the base function (serialized: ~0.1 s
+    for human55's inverse dynamics, so once per base)."""
+    _, base = _FINGERPRINTS.get(hash(pp.base), lambda: (
+        pp.base, hashlib.sha256(pp.base.serialize().encode()).hexdigest()))
     return f"{kind} format {PER_POINT_FORMAT} casadi {ca.__version__} base {base}"
 
 
-def _compile(kind: str, pp: _PerPoint, report: Callable[[str], None] | None) -> _Compiled:
+def _compile(kind: str, pp: _PerPoint, report: Callable[[str], None] | None,
+             build: bool = True) -> _Compiled:
     def announce(library: Path) -> None:
         if report is not None:
             n = pp.function.n_instructions()
@@ -223,8 +232,12 @@ def _compile(kind: str, pp: _PerPoint, report: Callable[[str], None] | None) -> 
         t0 = time.perf_counter()
         # keyed by what the function follows from, not its C: generating the C of human55's
         # per-point Hessians only to look them up would take ~1.2 s in every process
+        # (tagged by the function's size: a lookup that misses serializes nothing)
         f = compile_function(pp.function, derivative_order=0, on_build=announce,
-                             key=_library_key(kind, pp))
+                             key=lambda: _library_key(kind, pp),
+                             tag=f"{pp.function.n_instructions()}", build=build)
+        if f is None:  # not in the cache, and not to be compiled
+            return _Compiled(pp, None, built=False)
         if report is not None and time.perf_counter() - t0 > 1.0:
             report(f"[compile] {pp.function.name()} done in {time.perf_counter() - t0:.0f} s")
     except (CompilationError, OSError) as exc:  # no compiler, or no writable cache
@@ -232,18 +245,26 @@ def _compile(kind: str, pp: _PerPoint, report: Callable[[str], None] | None) -> 
         if report is not None:
             report(f"[compile] {pp.function.name()} not compiled ({reason}); it runs in "
                    "CasADi's SX machine")
-        return _Compiled(pp, None, reason)
+        return _Compiled(pp, None)
     if f.sparsity_out(0) != pp.function.sparsity_out(0):  # the library is not this function
-        return _Compiled(pp, None, f"{pp.function.name()}: the library's pattern differs")
+        if report is not None:
+            report(f"[compile] {pp.function.name()}: the cached library's output pattern "
+                   "differs; it runs in CasADi's SX machine")
+        return _Compiled(pp, None)
     return _Compiled(pp, f)
 
 
-def _per_point_function(kind: str, pp: _PerPoint, compiled: bool,
+def _per_point_function(kind: str, pp: _PerPoint, compiled: bool | None,
                         report: Callable[[str], None] | None) -> ca.Function:
-    """``pp``'s function: compiled (when asked and the compiler worked) or SX."""
-    if not compiled:
+    """``pp``'s function: compiled (``compiled`` True: when the compiler works; None: when
+    the cache has its library) or SX (False)."""
+    if compiled is False:
         return pp.function
-    c = _LOADED.get((kind, hash(pp.base)), lambda: _compile(kind, pp, report))
+    key = (kind, hash(pp.base))
+    c = _LOADED.get(key, lambda: _compile(kind, pp, report, build=bool(compiled)))
+    if compiled and not c.built:  # only looked up in the cache before: compile it now
+        c = _compile(kind, pp, report)
+        _LOADED.put(key, c)
     return c.function if c.function is not None else pp.function
 
 
@@ -255,13 +276,15 @@ def _per_points(calls: list[_Call], hessian: bool) -> list[tuple[str, _PerPoint]
     return out
 
 
-def compile_decision(calls_instructions: int, policy: str) -> bool:
+def compile_decision(calls_instructions: int, policy: str) -> bool | None:
     """Whether per-point derivatives of ``calls_instructions`` SX instructions in all are
-    compiled under ``policy`` (:data:`COMPILE_POLICIES`)."""
+    compiled under ``policy`` (:data:`COMPILE_POLICIES`): True (compile what the cache lacks),
+    None (use only what the cache has) or False."""
     if policy not in COMPILE_POLICIES:
         raise ValueError(f"compiled: expected one of {COMPILE_POLICIES}, got {policy!r}")
-    return policy == "always" or (policy == "auto"
-                                  and calls_instructions <= AUTO_COMPILE_MAX_INSTRUCTIONS)
+    if policy == "auto":
+        return True if calls_instructions <= AUTO_COMPILE_MAX_INSTRUCTIONS else None
+    return policy == "always"
 
 
 def _point_jacobian(base: ca.Function) -> _PerPoint:
@@ -298,7 +321,7 @@ def _point_hessian(base: ca.Function) -> _PerPoint:
                      n_in, n_in)
 
 
-def _jacobian_blocks(call: _Call, u_values: list[ca.MX], compiled: bool = False,
+def _jacobian_blocks(call: _Call, u_values: list[ca.MX], compiled: bool | None = False,
                      report: Callable[[str], None] | None = None) -> ca.MX:
     """D_c: the call's per-point Jacobians on the diagonal (stacked outputs x inputs)."""
     jac = _cached("jacobian", call.base, _point_jacobian)
@@ -308,7 +331,7 @@ def _jacobian_blocks(call: _Call, u_values: list[ca.MX], compiled: bool = False,
 
 
 def _hessian_blocks(call: _Call, u_values: list[ca.MX], weights: ca.MX,
-                    compiled: bool = False,
+                    compiled: bool | None = False,
                     report: Callable[[str], None] | None = None) -> ca.MX:
     """B_c: the per-point Hessians of weights_j^T F(u_j) on the diagonal (inputs x inputs);
     ``weights`` is the call's part of dLambda/dy (its outputs' nonzeros stacked)."""
