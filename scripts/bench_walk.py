@@ -5,7 +5,7 @@ Usage::
     OMP_NUM_THREADS=1 python scripts/bench_walk.py [--configs configs/walk.yaml ...]
         [--meshes default,2x,50] [--starts cold,library,multipliers] [--nearby-speed 1.4]
         [--max-iter N] [--timeout S] [--ipopt NAME=VALUE ...] [--set KEY=VALUE ...]
-        [--probe NAME[=VALUE]] [--keep DIR] [--no-log]
+        [--probe NAME[=VALUE]] [--repeat N] [--keep DIR] [--no-log]
 
 Each run is a fresh process (``--child``), one at a time. Per config, mesh and start:
 
@@ -42,6 +42,11 @@ functions (``compiled_derivatives``, "(compiled derivatives)" in the table) and 
 libraries the run had to compile (``libraries_compiled``: 0 once predyn's cache has them;
 the wall includes the compiler then). ``--keep DIR`` keeps each run's folder: its config,
 IPOPT logs and the step's solution (``out/step``).
+
+``--repeat N`` runs each N times in turn and reports the run of the median process wall
+time, with every run's wall (``process_wall_s_runs``; "walls a-b s over N" in the table):
+the machine's speed varies by up to 1.6x within a day (docs/walking.md, Speed), so one run
+is no figure for a target a few tenths of a second away.
 
 ``--ipopt NAME=VALUE`` adds an IPOPT option to every run (``solver.ipopt``; e.g.
 ``mumps_permuting_scaling=7``, the previous version's MUMPS permutation and scaling,
@@ -327,6 +332,19 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
         raise ValueError(f"--probe: expected one of {PROBES}, got {probe!r}")
 
 
+def median_run(runs: list[dict]) -> dict:
+    """The run of the median process wall time (the lower of the middle two), with every
+    run's wall; the first failed run if any failed."""
+    failed = [r for r in runs if "not_run" in r]
+    if failed:
+        return failed[0]
+    ordered = sorted(runs, key=lambda r: r["process_wall_s"])
+    out = dict(ordered[(len(ordered) - 1) // 2])
+    if len(runs) > 1:
+        out["process_wall_s_runs"] = [r["process_wall_s"] for r in runs]
+    return out
+
+
 def run_child(spec: dict, timeout: float) -> dict:
     """``spec`` in a fresh process: its figures plus the process's wall time."""
     t0 = time.perf_counter()
@@ -368,7 +386,10 @@ def table(rows: list[dict]) -> str:
             f"{_f(r.get('process_wall_s'), '.1f'):>7s} {_f(r.get('peak_rss_mb'), '.0f'):>7s}  "
             + (r["not_run"] if "not_run" in r else
                f"{r.get('status')} obj {r.get('objective', float('nan')):.5g}"
-               + (" (compiled derivatives)" if r.get("compiled_derivatives") else "")))
+               + (" (compiled derivatives)" if r.get("compiled_derivatives") else "")
+               + (f"; walls {min(r['process_wall_s_runs']):.2f}-"
+                  f"{max(r['process_wall_s_runs']):.2f} s over {len(r['process_wall_s_runs'])}"
+                  if r.get("process_wall_s_runs") else "")))
         for e in r.get("earlier_solves", []):
             lines.append(f"{'':20s} {'':>3s} {'  stage':10s} {e['iterations']:>5d} "
                          f"{_f(e.get('numeric_factorizations'), 'd'):>5s} {'':>5s} {'':>5s} "
@@ -409,6 +430,8 @@ def main(argv: list[str] | None = None) -> int:
                     "solution in <run>/out/step) here")
     ap.add_argument("--ipopt", action="append", default=[], metavar="NAME=VALUE",
                     help="a further IPOPT option for every run (solver.ipopt)")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="runs of each, in turn; the median's figures are reported")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="sets",
                     help="a config key of every run, section.key=VALUE (VALUE as YAML)")
     ap.add_argument("--probe", help="a change that was tried and not kept, or the previous "
@@ -432,6 +455,8 @@ def main(argv: list[str] | None = None) -> int:
         if not eq or "." not in key:
             ap.error(f"--set: expected section.key=VALUE, got {item!r}")
         sets[key] = yaml.safe_load(value)
+    if args.repeat < 1:
+        ap.error(f"--repeat: expected a whole number >= 1, got {args.repeat}")
     if args.probe is not None and args.probe.partition("=")[0] not in PROBES:
         ap.error(f"--probe: expected one of {PROBES}, got {args.probe!r}")
     bad = [s for s in starts if s not in STARTS]
@@ -469,7 +494,8 @@ def main(argv: list[str] | None = None) -> int:
                     spec = {"config": str(path), "start": name, "out": str(folder / "out"),
                             "logdir": str(folder), "log": not args.no_log,
                             "probe": args.probe}
-                    r = run_child(spec, args.timeout)
+                    r = median_run([run_child(spec, args.timeout)
+                                    for _ in range(args.repeat)])
                     r.update(config=base.name, nodes=n, start=name,
                              ipopt=ipopt or None, sets=sets or None, probe=args.probe,
                              speed=args.nearby_speed if nearby else data.get("speed"))

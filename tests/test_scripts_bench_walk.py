@@ -1,0 +1,31 @@
+"""scripts/bench_walk.py: the run reported out of repeated runs."""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "bench_walk.py"
+
+
+def _bench():  # noqa: ANN202 - the script as a module
+    spec = importlib.util.spec_from_file_location("bench_walk", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_median_run_is_reported_with_every_wall() -> None:
+    bench = _bench()
+    runs = [{"process_wall_s": w, "iterations": i} for w, i in ((3.1, 1), (2.5, 2), (2.8, 3),
+                                                                 (4.0, 4))]
+    r = bench.median_run(runs)
+    assert r["iterations"] == 3 and r["process_wall_s"] == 2.8  # the lower of the middle two
+    assert r["process_wall_s_runs"] == [3.1, 2.5, 2.8, 4.0]
+    assert "process_wall_s_runs" not in runs[2]  # the runs themselves are left as they were
+    assert "process_wall_s_runs" not in bench.median_run([{"process_wall_s": 1.0}])
+
+
+def test_a_failed_run_is_what_is_reported() -> None:
+    failed = {"not_run": "timeout after 10 s", "process_wall_s": 10.0}
+    assert _bench().median_run([{"process_wall_s": 1.0}, failed]) == failed
