@@ -3,7 +3,10 @@ written for a test, a model with another gravity, and the pendulum problem of th
 
 from __future__ import annotations
 
+import importlib.util
+import sys
 from pathlib import Path
+from types import ModuleType
 
 import pytest
 
@@ -16,8 +19,21 @@ PENDULUM = MODELS / "pendulum.urdf"
 #: the shipped walk configs: the 55-DOF human and the sagittal model
 WALK55_CONFIG = CONFIGS / "walk.yaml"
 WALK_SAGITTAL_CONFIG = CONFIGS / "walk_sagittal.yaml"
+SCRIPTS = ROOT / "scripts"
 #: solver settings of the tests' coarse sagittal walks (quiet, a tolerance they all reach)
 SMALL_WALK_SOLVER = {"tolerance": 1e-6, "max_iterations": 1500, "progress_every": 0}
+
+
+def load_script(name: str) -> ModuleType:
+    """``scripts/<name>.py`` as a module (its sibling scripts importable while it loads)."""
+    sys.path.insert(0, str(SCRIPTS))
+    try:
+        spec = importlib.util.spec_from_file_location(name, SCRIPTS / f"{name}.py")
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    finally:
+        sys.path.remove(str(SCRIPTS))
+    return module
 
 
 def config_data(path: Path) -> dict:

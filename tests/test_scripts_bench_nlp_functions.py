@@ -3,22 +3,15 @@ and SX, and assembled from per-point blocks (SX and compiled)."""
 
 from __future__ import annotations
 
-import importlib.util
 import json
-from pathlib import Path
 
 import pytest
 
-from tests.conftest import SMALL_WALK_SOLVER, sagittal_walk_data, write_config
-
-SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "bench_nlp_functions.py"
+from tests.conftest import SMALL_WALK_SOLVER, load_script, sagittal_walk_data, write_config
 
 
 def _bench():  # noqa: ANN202 - the script as a module
-    spec = importlib.util.spec_from_file_location("bench_nlp_functions", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("bench_nlp_functions")
 
 
 def test_both_variants_time_the_same_jacobian_of_the_walk_s_first_nlp(tmp_path, capsys):

@@ -2,17 +2,11 @@
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
-SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "bench_walk.py"
+from tests.conftest import load_script
 
 
 def _bench():  # noqa: ANN202 - the script as a module
-    spec = importlib.util.spec_from_file_location("bench_walk", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("bench_walk")
 
 
 def test_the_median_run_is_reported_with_every_wall() -> None:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -11,20 +9,11 @@ import pytest
 
 from predyn.cli import main
 from predyn.solution import Solution
-from tests.conftest import SMALL_WALK_SOLVER, sagittal_walk_data, write_config
-
-SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
+from tests.conftest import SMALL_WALK_SOLVER, load_script, sagittal_walk_data, write_config
 
 
 def _walk_probes():  # noqa: ANN202 - the script as a module
-    sys.path.insert(0, str(SCRIPTS))
-    try:
-        spec = importlib.util.spec_from_file_location("walk_probes", SCRIPTS / "walk_probes.py")
-        module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    finally:
-        sys.path.remove(str(SCRIPTS))
-    return module
+    return load_script("walk_probes")
 
 
 def test_at_bounds_reports_a_dof_pinned_by_a_declared_range(tmp_path: Path) -> None:
