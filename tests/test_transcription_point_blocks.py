@@ -149,12 +149,13 @@ def test_a_failing_compiler_leaves_the_sx_functions(monkeypatch) -> None:
         raise point_blocks.CompilationError("no C compiler found")
 
     monkeypatch.setattr(point_blocks, "compile_function", no_compiler)
+    monkeypatch.setattr(point_blocks, "_FAILURES_TOLD", set())
     x, f, g = _nlp()
     told: list[str] = []
     jac, hess = point_blocks.derivative_functions(x, f, g, compiled="always",
                                                   report=told.append)
     assert "External" not in {f.class_name() for f in jac.find_functions()}
-    assert told and all("not compiled (no C compiler found)" in t for t in told)
+    assert len(told) == 1 and "not compiled (no C compiler found)" in told[0]  # once
     x0 = _point(x.shape[0])
     J_ref = ca.Function("ref", [x], [ca.jacobian(g, x)])(x0).full()
     assert np.max(np.abs(jac(x0, np.zeros(0))[1].full() - J_ref)) <= 1e-12 * np.max(

@@ -204,6 +204,8 @@ class _Compiled:
 
 #: the compiled per-point derivatives loaded in this process, by (kind, base's address)
 _LOADED: BuiltOnce[_Compiled] = BuiltOnce(32)
+#: why compilations failed, as told (a machine without gcc: one line, not one per function)
+_FAILURES_TOLD: set[str] = set()
 
 
 #: sha256 of each base function's serialization, by its address (the pair holds the base)
@@ -242,9 +244,10 @@ def _compile(kind: str, pp: _PerPoint, report: Callable[[str], None] | None,
             report(f"[compile] {pp.function.name()} done in {time.perf_counter() - t0:.0f} s")
     except (CompilationError, OSError) as exc:  # no compiler, or no writable cache
         reason = (str(exc).splitlines() or [type(exc).__name__])[0]
-        if report is not None:
-            report(f"[compile] {pp.function.name()} not compiled ({reason}); it runs in "
-                   "CasADi's SX machine")
+        if report is not None and reason not in _FAILURES_TOLD:  # (once per process)
+            _FAILURES_TOLD.add(reason)
+            report(f"[compile] {pp.function.name()} not compiled ({reason}); the per-point "
+                   "derivatives run in CasADi's SX machine")
         return _Compiled(pp, None)
     if f.sparsity_out(0) != pp.function.sparsity_out(0):  # the library is not this function
         if report is not None:
