@@ -36,7 +36,9 @@ The per-point derivatives depend on the model alone (not on the mesh or the task
 can be compiled to C once per machine (:func:`predyn.dynamics.codegen.compile_function`,
 cached on disk): ``compiled="always"`` does, ``"auto"`` does when an NLP's per-point
 derivatives total at most :data:`AUTO_COMPILE_MAX_INSTRUCTIONS` SX instructions (gcc takes
-~0.3 s per 1000; the sagittal walk's 14.7 k compile in ~3 s, human55's 485 k in ~2.5 min)
+~0.3 s per 1000 at -O1, a fifth of that at -O0, which functions above
+:data:`COMPILE_O1_MAX_INSTRUCTIONS` get; the sagittal walk's 14.7 k compile in ~3 s,
+human55's 485 k in ~1 min)
 and otherwise uses the libraries the cache already has (one run with ``"always"`` fills
 it), ``"never"`` evaluates them in CasADi's SX virtual machine. Compiled, a per-point Hessian of
 the inverse dynamics runs 7-10 times faster (sagittal 4.2 -> 0.56 ms over 101 points,
@@ -73,9 +75,14 @@ AUTO_COMPILE_MAX_INSTRUCTIONS = 20_000
 #: compiled libraries' cache key (with the base's serialization and CasADi's version), so a
 #: change to _point_jacobian or _point_hessian must raise it.
 PER_POINT_FORMAT = 1
-#: gcc -O1's time per SX instruction (s), measured on the walks' functions (0.24-0.32 ms per
-#: 1000 for the large ones): the estimate the compile message gives.
-COMPILE_S_PER_INSTRUCTION = 3.2e-4
+#: Functions above this many SX instructions are compiled with gcc -O0 instead of -O1:
+#: human55's per-point Hessian of the inverse dynamics (327 k) takes 22 s instead of 104 s
+#: to compile and runs 2x slower (9.8 against 5.0 ms over 25 points; 52 ms in the SX
+#: machine), which pays back the 82 s saved only after ~17 000 iterations.
+COMPILE_O1_MAX_INSTRUCTIONS = 50_000
+#: gcc's time per SX instruction (s) at -O1 and -O0, measured on the walks' functions: the
+#: estimate the compile message gives.
+COMPILE_S_PER_INSTRUCTION = {"-O1": 3.2e-4, "-O0": 7e-5}
 
 
 @dataclass
@@ -223,12 +230,14 @@ def _library_key(kind: str, pp: _PerPoint) -> str:
 
 def _compile(kind: str, pp: _PerPoint, report: Callable[[str], None] | None,
              build: bool = True) -> _Compiled:
+    n = pp.function.n_instructions()
+    opt = "-O1" if n <= COMPILE_O1_MAX_INSTRUCTIONS else "-O0"
+
     def announce(library: Path) -> None:
         if report is not None:
-            n = pp.function.n_instructions()
-            report(f"[compile] {pp.function.name()} ({n} SX instructions) to C, once per "
-                   f"machine (~{max(1, round(n * COMPILE_S_PER_INSTRUCTION))} s): "
-                   f"{library}")
+            report(f"[compile] {pp.function.name()} ({n} SX instructions) to C with gcc {opt}, "
+                   f"once per machine (~{max(1, round(n * COMPILE_S_PER_INSTRUCTION[opt]))} "
+                   f"s): {library}")
 
     try:
         t0 = time.perf_counter()
@@ -236,8 +245,8 @@ def _compile(kind: str, pp: _PerPoint, report: Callable[[str], None] | None,
         # per-point Hessians only to look them up would take ~1.2 s in every process
         # (tagged by the function's size: a lookup that misses serializes nothing)
         f = compile_function(pp.function, derivative_order=0, on_build=announce,
-                             key=lambda: _library_key(kind, pp),
-                             tag=f"{pp.function.n_instructions()}", build=build)
+                             key=lambda: _library_key(kind, pp), tag=f"{n}", build=build,
+                             opt_level=opt)
         if f is None:  # not in the cache, and not to be compiled
             return _Compiled(pp, None, built=False)
         if report is not None and time.perf_counter() - t0 > 1.0:

@@ -171,7 +171,7 @@ class WalkTranscriptionConfig(TranscriptionConfigBase):
     block_jacobian: Flag = True
     #: run those per-point derivatives as compiled C, cached on disk once per machine:
     #: "auto" when they compile in a few seconds (the sagittal model's, ~3 s; human55's take
-    #: ~2.5 min: those only when a run with "always" left them in the cache), "always",
+    #: ~35 s: those only when a run with "always" left them in the cache), "always",
     #: "never" (HermiteSimpson's compile_derivatives)
     compile_derivatives: Literal["auto", "always", "never"] = "auto"
     #: least scale of each torque and its equation-of-motion row, as a fraction of the
