@@ -363,3 +363,15 @@ def test_walk_ipopt_options_under_the_config_s_own(tmp_path: Path) -> None:
     mine = walk.build(load_config(own), tmp_path / "own_out", log=None).study.solver.options
     assert mine["mumps_permuting_scaling"] == 7
     assert mine["mumps_pivtol"] == walk.WALK_IPOPT_OPTIONS["mumps_pivtol"]
+
+
+def test_a_limited_memory_walk_builds_no_hessian(tmp_path: Path) -> None:
+    """hessian: limited-memory uses no Hessian of the Lagrangian: the transcription builds
+    none (nor compiles its per-point blocks), the Jacobian stays assembled."""
+    path = write_config(tmp_path, sagittal_walk_data(
+        NODES, solver={**SMALL_WALK_SOLVER, "hessian": "limited-memory"}))
+    pred = walk.build(load_config(path), tmp_path / "out", log=None)
+    nlp = pred.study.transcription.transcribe(pred.problem, walk.kinematic_guess(pred))
+    assert nlp.info["hess_lag"] is None and nlp.info["jac_g"] is not None
+    assert walk.build(load_config(_config(tmp_path)), tmp_path / "o2",
+                      log=None).study.transcription.block_hessian  # (the exact Hessian's)

@@ -326,7 +326,9 @@ def build(cfg: WalkConfig, out: Path | None = None,
     s = cfg.solver
     study = Study(problem, HermiteSimpson(cfg.transcription.nodes,
                                           midpoint_controls=cfg.transcription.midpoint_controls,
-                                          block_hessian=cfg.transcription.block_hessian,
+                                          # (a limited-memory solve uses no Hessian)
+                                          block_hessian=(cfg.transcription.block_hessian
+                                                         and s.hessian == "exact"),
                                           block_jacobian=cfg.transcription.block_jacobian,
                                           midpoint_smoothing=cfg.transcription.midpoint_smoothing,
                                           torque_scale_floor=cfg.transcription.torque_scale_floor,
