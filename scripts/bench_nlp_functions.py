@@ -23,7 +23,7 @@ solving it times, at the NLP's start x0, CasADi's functions of that NLP as IPOPT
 * ``blocks-c``: the same with the per-point derivatives compiled (``compile_derivatives:
   always``; as predyn solves the sagittal walk by default). Its set-up counts loading the
   libraries from predyn's cache, or compiling them when the cache has none (the sagittal
-  model's ~3 s, human55's ~2.5 min, once per machine);
+  model's ~3 s, human55's ~35 s, once per machine);
 * ``compiled`` (``--compile``, slow: minutes): the SX Jacobian of g generated as C and
   compiled with gcc ``-O1`` (``predyn.dynamics.codegen``'s flags), loaded back.
 
