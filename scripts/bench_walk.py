@@ -5,7 +5,8 @@ Usage::
     OMP_NUM_THREADS=1 python scripts/bench_walk.py [--configs configs/walk.yaml ...]
         [--meshes default,2x,50] [--starts cold,library,multipliers] [--nearby-speed 1.4]
         [--max-iter N] [--timeout S] [--ipopt NAME=VALUE ...] [--set KEY=VALUE ...]
-        [--probe NAME[=VALUE]] [--repeat N] [--keep DIR] [--no-log]
+        [--probe NAME[=VALUE]] [--repeat N] [--reference KEY=VALUE ...] [--keep DIR]
+        [--no-log]
 
 Each run is a fresh process (``--child``), one at a time. Per config, mesh and start:
 
@@ -47,6 +48,12 @@ IPOPT logs and the step's solution (``out/step``).
 time, with every run's wall (``process_wall_s_runs``; "walls a-b s over N" in the table):
 the machine's speed varies by up to 1.6x within a day (docs/walking.md, Speed), so one run
 is no figure for a target a few tenths of a second away.
+
+``--reference KEY=VALUE`` (``ipopt.NAME=VALUE`` for an IPOPT option, else a config key
+``section.key=VALUE``; repeatable) runs every run a second time with those changes, in turn
+with the first (with ``--repeat``: this, reference, this, reference, ...), and reports this
+run against it as ratios: the way to measure a change against the previous version in the
+same session (e.g. ``--reference ipopt.mumps_permuting_scaling=7``).
 
 ``--ipopt NAME=VALUE`` adds an IPOPT option to every run (``solver.ipopt``; e.g.
 ``mumps_permuting_scaling=7``, the previous version's MUMPS permutation and scaling,
@@ -377,7 +384,8 @@ def table(rows: list[dict]) -> str:
     lines = [head]
     for r in rows:
         lines.append(
-            f"{r['config']:20s} {r['nodes']:>3d} {r['start']:10s} "
+            f"{r['config']:20s} {r['nodes']:>3d} "
+            f"{(r['start'] + (' ref' if r.get('reference') else '')):10s} "
             f"{_f(r.get('iterations'), 'd'):>5s} {_f(r.get('numeric_factorizations'), 'd'):>5s} "
             f"{_f(r.get('factorizations_per_iteration'), '.2f'):>5s} "
             f"{_f(r.get('perturbed_iterations'), 'd'):>5s} "
@@ -399,9 +407,26 @@ def table(rows: list[dict]) -> str:
 
 
 def ratios(rows: list[dict]) -> list[dict]:
-    """library / cold and +mult / -mult of the same config and mesh."""
+    """library / cold and +mult / -mult of the same config and mesh; each run against its
+    ``--reference`` run."""
     out = []
-    key = {(r["config"], r["nodes"], r["start"]): r for r in rows if "not_run" not in r}
+    ok = [r for r in rows if "not_run" not in r]
+    refs = {(r["config"], r["nodes"], r["start"]): r for r in ok if r.get("reference")}
+    for r in ok:
+        base = refs.get((r["config"], r["nodes"], r["start"])) if not r.get("reference") \
+            else None
+        if base is None:
+            continue
+        out.append({"config": r["config"], "nodes": r["nodes"], "run": r["start"],
+                    "reference": "--reference",
+                    "iterations_ratio": (r["iterations"] / base["iterations"]
+                                         if base.get("iterations") else None),
+                    "wall_ratio": r["process_wall_s"] / base["process_wall_s"],
+                    "solve_ratio": r["solve_s"] / base["solve_s"] if base.get("solve_s")
+                    else None,
+                    "function_ratio": (r["function_wall_s"] / base["function_wall_s"]
+                                       if base.get("function_wall_s") else None)})
+    key = {(r["config"], r["nodes"], r["start"]): r for r in ok if not r.get("reference")}
     for (cfg, n, start), r in key.items():
         ref = {"library": "cold", "+mult": "-mult"}.get(start)
         base = key.get((cfg, n, ref)) if ref else None
@@ -430,6 +455,9 @@ def main(argv: list[str] | None = None) -> int:
                     "solution in <run>/out/step) here")
     ap.add_argument("--ipopt", action="append", default=[], metavar="NAME=VALUE",
                     help="a further IPOPT option for every run (solver.ipopt)")
+    ap.add_argument("--reference", action="append", default=[], metavar="KEY=VALUE",
+                    help="run each also with this change (ipopt.NAME=VALUE or "
+                    "section.key=VALUE) and report the ratios")
     ap.add_argument("--repeat", type=int, default=1,
                     help="runs of each, in turn; the median's figures are reported")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="sets",
@@ -455,6 +483,16 @@ def main(argv: list[str] | None = None) -> int:
         if not eq or "." not in key:
             ap.error(f"--set: expected section.key=VALUE, got {item!r}")
         sets[key] = yaml.safe_load(value)
+    ref_ipopt: dict[str, object] = {}
+    ref_sets: dict[str, object] = {}
+    for item in args.reference:
+        key, eq, value = item.partition("=")
+        if not eq or "." not in key:
+            ap.error(f"--reference: expected ipopt.NAME=VALUE or section.key=VALUE, got "
+                     f"{item!r}")
+        section, _, name = key.partition(".")
+        (ref_ipopt if section == "ipopt" else ref_sets)[
+            name if section == "ipopt" else key] = yaml.safe_load(value)
     if args.repeat < 1:
         ap.error(f"--repeat: expected a whole number >= 1, got {args.repeat}")
     if args.probe is not None and args.probe.partition("=")[0] not in PROBES:
@@ -476,36 +514,49 @@ def main(argv: list[str] | None = None) -> int:
                     runs += [("+mult", True), ("-mult", True)] if s == "multipliers" \
                         else [(s, s in ("+mult", "-mult"))]
                 for name, nearby in runs:
-                    tag = f"{base.stem}_n{n}_{name}" + "".join(
-                        f"_{k}-{v}" for k, v in [*ipopt.items(), *sets.items()])
-                    folder = tmp / tag
-                    folder.mkdir(parents=True, exist_ok=True)
-                    changes: dict[str, object] = {"transcription.nodes": n,
-                                                  "solver.max_iterations": args.max_iter}
-                    if name != "cold":
-                        changes["solver.initial_guess"] = "library"
-                    if nearby:
-                        changes["speed"] = args.nearby_speed
-                    if ipopt:
-                        changes["solver.ipopt"] = {**(data.get("solver") or {}).get(
-                            "ipopt", {}), **ipopt}
-                    changes.update(sets)
-                    path = write_config(base, folder / "config.yaml", **changes)
-                    spec = {"config": str(path), "start": name, "out": str(folder / "out"),
+                    variants = [(False, ipopt, sets)]
+                    if args.reference:
+                        variants.append((True, {**ipopt, **ref_ipopt}, {**sets, **ref_sets}))
+                    specs = []
+                    for is_ref, v_ipopt, v_sets in variants:
+                        tag = f"{base.stem}_n{n}_{name}" + "".join(
+                            f"_{k}-{v}" for k, v in [*v_ipopt.items(), *v_sets.items()]) + (
+                            "_reference" if is_ref else "")
+                        folder = tmp / tag
+                        folder.mkdir(parents=True, exist_ok=True)
+                        changes: dict[str, object] = {"transcription.nodes": n,
+                                                      "solver.max_iterations": args.max_iter}
+                        if name != "cold":
+                            changes["solver.initial_guess"] = "library"
+                        if nearby:
+                            changes["speed"] = args.nearby_speed
+                        if v_ipopt:
+                            changes["solver.ipopt"] = {**(data.get("solver") or {}).get(
+                                "ipopt", {}), **v_ipopt}
+                        changes.update(v_sets)
+                        path = write_config(base, folder / "config.yaml", **changes)
+                        specs.append((is_ref, v_ipopt, v_sets, {
+                            "config": str(path), "start": name, "out": str(folder / "out"),
                             "logdir": str(folder), "log": not args.no_log,
-                            "probe": args.probe}
-                    r = median_run([run_child(spec, args.timeout)
-                                    for _ in range(args.repeat)])
-                    r.update(config=base.name, nodes=n, start=name,
-                             ipopt=ipopt or None, sets=sets or None, probe=args.probe,
-                             speed=args.nearby_speed if nearby else data.get("speed"))
-                    rows.append(r)
-                    print(table([r]).splitlines()[-1], file=sys.stderr, flush=True)
+                            "probe": args.probe}))
+                    done: list[list[dict]] = [[] for _ in specs]
+                    for _ in range(args.repeat):  # in turn, so that both see the same machine
+                        for k, (_, _, _, spec) in enumerate(specs):
+                            done[k].append(run_child(spec, args.timeout))
+                    for (is_ref, v_ipopt, v_sets, _), results in zip(specs, done, strict=True):
+                        r = median_run(results)
+                        r.update(config=base.name, nodes=n, start=name, reference=is_ref,
+                                 ipopt=v_ipopt or None, sets=v_sets or None, probe=args.probe,
+                                 speed=args.nearby_speed if nearby else data.get("speed"))
+                        rows.append(r)
+                        print(table([r]).splitlines()[-1], file=sys.stderr, flush=True)
     print(table(rows))
     rel = ratios(rows)
     for q in rel:
         print(f"{q['config']} N={q['nodes']}: {q['run']} / {q['reference']}: iterations "
-              f"{_f(q['iterations_ratio'], '.2f')}, wall {q['wall_ratio']:.2f}")
+              f"{_f(q['iterations_ratio'], '.2f')}, wall {q['wall_ratio']:.2f}"
+              + (f", solve {_f(q['solve_ratio'], '.2f')}, functions "
+                 f"{_f(q['function_ratio'], '.2f')}" if "function_ratio" in q else ""))
     print(json.dumps({"omp_num_threads": os.environ.get("OMP_NUM_THREADS"), "runs": rows,
                       "ratios": rel}))
     return 0

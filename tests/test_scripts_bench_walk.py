@@ -23,3 +23,17 @@ def test_the_median_run_is_reported_with_every_wall() -> None:
 def test_a_failed_run_is_what_is_reported() -> None:
     failed = {"not_run": "timeout after 10 s", "process_wall_s": 10.0}
     assert _bench().median_run([{"process_wall_s": 1.0}, failed]) == failed
+
+
+def test_a_run_against_its_reference_run() -> None:
+    row = {"config": "walk.yaml", "nodes": 12, "start": "cold", "iterations": 40,
+           "process_wall_s": 3.0, "solve_s": 2.0, "function_wall_s": 0.5}
+    ref = {**row, "reference": True, "iterations": 40, "process_wall_s": 4.0, "solve_s": 2.5,
+           "function_wall_s": 1.0}
+    (q,) = _bench().ratios([row, ref])
+    assert q["reference"] == "--reference" and q["run"] == "cold"
+    assert (q["iterations_ratio"], q["wall_ratio"], q["solve_ratio"],
+            q["function_ratio"]) == (1.0, 0.75, 0.8, 0.5)
+    # a reference row is no cold run for the library / cold ratio
+    lib = {**row, "start": "library", "iterations": 4, "process_wall_s": 1.5}
+    assert {r["run"] for r in _bench().ratios([row, ref, lib])} == {"cold", "library"}
