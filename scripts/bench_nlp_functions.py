@@ -3,7 +3,7 @@
 Usage::
 
     OMP_NUM_THREADS=1 python scripts/bench_nlp_functions.py [CONFIG] [--nodes N] [--cold]
-        [--repeat R] [--compile] [--per-point]
+        [--repeat R] [--compile] [--per-point] [--all-O1]
 
 Builds the walk of CONFIG (default ``configs/walk_sagittal.yaml``; ``--nodes`` changes its
 mesh) as ``predyn predict`` would, up to the first NLP handed to IPOPT (a 55-DOF config
@@ -33,7 +33,11 @@ does; for ``compiled`` the C generation and the compiler), the wall time per cal
 ``nlp_jac_g`` and ``nlp_hess_l`` (mean of ``--repeat`` calls after one warm-up call), with
 the ratio against ``mx``, and the largest difference of each matrix from ``mx``'s. Prints a
 table and, last, one JSON line. ``--per-point`` adds a table of each per-point derivative
-function mapped over the NLP's points, in the SX machine against compiled (ms per call).
+function mapped over the NLP's points, in the SX machine against compiled (ms per call), with
+the time its library took to load, or to compile when predyn's cache lacked it (run with an
+empty ``$PREDYN_CACHE_DIR`` for the compiler's times; ``blocks-c``'s set-up then only loads
+them); ``--all-O1`` compiles all of them at
+gcc -O1 (predyn compiles those above ``COMPILE_O1_MAX_INSTRUCTIONS`` at -O0).
 """
 
 from __future__ import annotations
@@ -140,12 +144,14 @@ def per_point_table(nlp, repeat: int) -> list[dict[str, object]]:  # noqa: ANN00
             if (kind, hash(pp.base)) in seen:
                 continue
             seen.add((kind, hash(pp.base)))
+            t0 = time.perf_counter()
             compiled = point_blocks._per_point_function(kind, pp, True, None)
+            load_s = time.perf_counter() - t0  # (the compiler's time when the cache lacked it)
             sx, c = pp.function.map(call.points), compiled.map(call.points)
             args = [rng.normal(size=(pp.function.size1_in(i), call.points))
                     for i in range(pp.function.n_in())]
             rows.append({"function": pp.function.name(), "points": call.points,
-                         "instructions": pp.function.n_instructions(),
+                         "instructions": pp.function.n_instructions(), "load_s": load_s,
                          "compiled": compiled.class_name() == "External",
                          "sx_s": per_call(sx, args, repeat), "c_s": per_call(c, args, repeat),
                          "max_abs_diff": float(np.max(np.abs(
@@ -163,9 +169,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--compile", action="store_true", help="also the compiled Jacobian (slow)")
     ap.add_argument("--per-point", action="store_true",
                     help="also each per-point derivative, SX against compiled")
+    ap.add_argument("--all-O1", action="store_true",
+                    help="compile every per-point function at gcc -O1 (predyn compiles the "
+                    "largest at -O0; point_blocks.COMPILE_O1_MAX_INSTRUCTIONS)")
     args = ap.parse_args(argv)
     from predyn.transcription import point_blocks
 
+    if args.all_O1:
+        point_blocks.COMPILE_O1_MAX_INSTRUCTIONS = sys.maxsize
     nlp, solver = first_nlp(args.config, args.nodes, args.cold)
     x0 = np.asarray(nlp.x0, float)
     lam_g = np.linspace(-1.0, 1.0, nlp.g.shape[0])  # (one sign would hide a sign error)
@@ -174,6 +185,8 @@ def main(argv: list[str] | None = None) -> int:
     hessians: dict[str, ca.DM] = {}
     jac_sx = None
     casadis = dataclasses.replace(nlp, info={**nlp.info, "jac_g": None, "hess_lag": None})
+    # (first: on an empty cache its load column is each function's compile time)
+    points = per_point_table(nlp, args.repeat) if args.per_point else []
     blocks = {}
     for name, policy in (("blocks", "never"), ("blocks-c", "always")):
         # built with the NLP: their set-up is the transcription's
@@ -213,7 +226,6 @@ def main(argv: list[str] | None = None) -> int:
         if name in hessians:
             r["hess_l_max_abs_diff_vs_mx"] = float(ca.mmax(ca.fabs(hessians[name]
                                                                    - hessians["mx"])))
-    points = per_point_table(nlp, args.repeat) if args.per_point else []
     ref = rows["mx"]
     print(f"{args.config.name}: {nlp.x.shape[0]} variables, {nlp.g.shape[0]} constraints; "
           f"the MX Jacobian: {sweep['operations']} operations, forward directions "
@@ -226,10 +238,11 @@ def main(argv: list[str] | None = None) -> int:
               f"{r['hess_l_s'] / ref['hess_l_s']:6.3f}")
     if points:
         print(f"{'per-point function':34s} {'points':>6s} {'SX instr':>9s} {'SX ms':>8s} "
-              f"{'C ms':>8s} {'ratio':>6s}")
+              f"{'C ms':>8s} {'ratio':>6s} {'load s':>7s}")
         for r in points:
             print(f"{r['function']:34s} {r['points']:6d} {r['instructions']:9d} "
-                  f"{1e3 * r['sx_s']:8.3f} {1e3 * r['c_s']:8.3f} {r['c_s'] / r['sx_s']:6.3f}")
+                  f"{1e3 * r['sx_s']:8.3f} {1e3 * r['c_s']:8.3f} {r['c_s'] / r['sx_s']:6.3f} "
+                  f"{r['load_s']:7.2f}")
     print(json.dumps({"config": str(args.config), "nodes": args.nodes, "cold": args.cold,
                       "n_variables": int(nlp.x.shape[0]), "n_constraints": int(nlp.g.shape[0]),
                       "omp_num_threads": os.environ.get("OMP_NUM_THREADS"),

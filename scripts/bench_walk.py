@@ -135,29 +135,20 @@ def write_config(base: Path, path: Path, **changes: object) -> Path:
 
 
 # -- the child: one run -------------------------------------------------------------------
-def compiled_derivatives(nlp) -> bool:  # noqa: ANN001 - an NLP
-    """Whether the NLP's assembled derivatives call compiled per-point functions."""
-    return any(fn.class_name() == "External" for name in ("jac_g", "hess_lag")
-               if nlp.info.get(name) is not None for fn in nlp.info[name].find_functions())
-
-
 def child(spec: dict) -> dict:
     """One run in this process (see the module docstring); returns its figures."""
     from predyn.config import load_config
-    from predyn.dynamics import codegen
+    from predyn.dynamics.codegen import default_cache_dir
     from predyn.solve import IpoptSolver
     from predyn.solve.stats import log_options, summarize
     from predyn.tasks.walk import library as gait_library
     from predyn.tasks.walk import run as walk
+    from predyn.transcription import point_blocks
 
-    built: list[str] = []  # the libraries compiled by this run (none when the cache has them)
-    plain_build = codegen._build
+    def libraries() -> set[Path]:  # (the ones this run compiles are new ones)
+        return set(default_cache_dir().glob("*.so"))
 
-    def counted_build(source, library, cc, flags):  # noqa: ANN001, ANN202
-        built.append(library.name)
-        return plain_build(source, library, cc, flags)
-
-    codegen._build = counted_build
+    cached = libraries()
     t0 = time.perf_counter()
     logdir = Path(spec["logdir"])
     records: list[dict] = []
@@ -172,7 +163,8 @@ def child(spec: dict) -> dict:
         res = plain_solve(logged, nlp, lam_x0, lam_g0)
         text = path.read_text(errors="replace") if path.is_file() else None
         rec = summarize(text, res.stats, res.iterations)
-        rec.update(compiled_derivatives=compiled_derivatives(nlp),
+        rec.update(compiled_derivatives=point_blocks.uses_compiled(nlp.info.get("jac_g"),
+                                                                   nlp.info.get("hess_lag")),
                    n_variables=int(nlp.x.shape[0]), n_constraints=int(nlp.g.shape[0]),
                    status=res.status, success=res.success, solve_s=res.solve_time_s,
                    multipliers=lam_x0 is not None)
@@ -203,7 +195,7 @@ def child(spec: dict) -> dict:
                   start_used=str(sol.summary.get("start")),
                   multipliers_warm_start=sol.summary.get("multipliers_warm_start"),
                   in_process_wall_s=time.perf_counter() - t0, solves=len(records),
-                  libraries_compiled=len(built),
+                  libraries_compiled=len(libraries() - cached),
                   peak_rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)
     if len(records) > 1:  # the sagittal stage (and restarts) before the last solve
         # (no factorization count under --no-log)
@@ -406,39 +398,64 @@ def table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def _ratio(r: dict, base: dict, reference: str) -> dict:
+    """Run ``r`` against the run ``base`` it is measured against."""
+    def of(key: str) -> float | None:
+        return r[key] / base[key] if base.get(key) and r.get(key) is not None else None
+
+    return {"config": r["config"], "nodes": r["nodes"], "run": r["start"],
+            "reference": reference, "iterations_ratio": of("iterations"),
+            "wall_ratio": r["process_wall_s"] / base["process_wall_s"],
+            "solve_ratio": of("solve_s"), "function_ratio": of("function_wall_s")}
+
+
 def ratios(rows: list[dict]) -> list[dict]:
-    """library / cold and +mult / -mult of the same config and mesh; each run against its
-    ``--reference`` run."""
-    out = []
+    """Each run against its ``--reference`` run; library / cold and +mult / -mult of the
+    same config and mesh."""
     ok = [r for r in rows if "not_run" not in r]
     refs = {(r["config"], r["nodes"], r["start"]): r for r in ok if r.get("reference")}
-    for r in ok:
-        base = refs.get((r["config"], r["nodes"], r["start"])) if not r.get("reference") \
-            else None
-        if base is None:
-            continue
-        out.append({"config": r["config"], "nodes": r["nodes"], "run": r["start"],
-                    "reference": "--reference",
-                    "iterations_ratio": (r["iterations"] / base["iterations"]
-                                         if base.get("iterations") else None),
-                    "wall_ratio": r["process_wall_s"] / base["process_wall_s"],
-                    "solve_ratio": r["solve_s"] / base["solve_s"] if base.get("solve_s")
-                    else None,
-                    "function_ratio": (r["function_wall_s"] / base["function_wall_s"]
-                                       if base.get("function_wall_s") else None)})
-    key = {(r["config"], r["nodes"], r["start"]): r for r in ok if not r.get("reference")}
-    for (cfg, n, start), r in key.items():
+    runs = {(r["config"], r["nodes"], r["start"]): r for r in ok if not r.get("reference")}
+    out = [_ratio(r, refs[k], "--reference") for k, r in runs.items() if k in refs]
+    for (cfg, n, start), r in runs.items():
         ref = {"library": "cold", "+mult": "-mult"}.get(start)
-        base = key.get((cfg, n, ref)) if ref else None
-        if base is None:
-            continue
-        out.append({"config": cfg, "nodes": n, "run": start, "reference": ref,
-                    "iterations_ratio": (r["iterations"] / base["iterations"]
-                                         if base.get("iterations") else None),
-                    "wall_ratio": r["process_wall_s"] / base["process_wall_s"],
-                    "solve_ratio": r["solve_s"] / base["solve_s"] if base.get("solve_s")
-                    else None})
+        if ref and (cfg, n, ref) in runs:
+            out.append(_ratio(r, runs[(cfg, n, ref)], ref))
     return out
+
+
+def assignments(items: list[str], option: str, dotted: bool,
+                ap: argparse.ArgumentParser) -> dict[str, object]:
+    """``KEY=VALUE`` items as {KEY: VALUE parsed as YAML}; KEY of the form ``a.b`` when
+    ``dotted``; a usage error naming ``option`` otherwise."""
+    out: dict[str, object] = {}
+    for item in items:
+        key, eq, value = item.partition("=")
+        if not eq or not key or (dotted and "." not in key):
+            ap.error(f"{option}: expected {'section.key' if dotted else 'NAME'}=VALUE, got "
+                     f"{item!r}")
+        out[key] = yaml.safe_load(value)
+    return out
+
+
+def run_spec(base: Path, data: dict, root: Path, nodes: int, start: str, nearby: bool,
+             ipopt: dict, sets: dict, is_reference: bool, args: argparse.Namespace) -> dict:
+    """The child's spec of one run, its config written into its folder under ``root``."""
+    folder = root / (f"{base.stem}_n{nodes}_{start}" + "".join(
+        f"_{k}-{v}" for k, v in [*ipopt.items(), *sets.items()])
+        + ("_reference" if is_reference else ""))
+    folder.mkdir(parents=True, exist_ok=True)
+    changes: dict[str, object] = {"transcription.nodes": nodes,
+                                  "solver.max_iterations": args.max_iter}
+    if start != "cold":
+        changes["solver.initial_guess"] = "library"
+    if nearby:
+        changes["speed"] = args.nearby_speed
+    if ipopt:
+        changes["solver.ipopt"] = {**(data.get("solver") or {}).get("ipopt", {}), **ipopt}
+    changes.update(sets)
+    path = write_config(base, folder / "config.yaml", **changes)
+    return {"config": str(path), "start": start, "out": str(folder / "out"),
+            "logdir": str(folder), "log": not args.no_log, "probe": args.probe}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -473,26 +490,11 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(child(json.loads(args.child))))
         return 0
     starts = [s.strip() for s in args.starts.split(",") if s.strip()]
-    ipopt = {}
-    for item in args.ipopt:
-        name, _, value = item.partition("=")
-        ipopt[name] = yaml.safe_load(value)
-    sets: dict[str, object] = {}
-    for item in args.sets:
-        key, eq, value = item.partition("=")
-        if not eq or "." not in key:
-            ap.error(f"--set: expected section.key=VALUE, got {item!r}")
-        sets[key] = yaml.safe_load(value)
-    ref_ipopt: dict[str, object] = {}
-    ref_sets: dict[str, object] = {}
-    for item in args.reference:
-        key, eq, value = item.partition("=")
-        if not eq or "." not in key:
-            ap.error(f"--reference: expected ipopt.NAME=VALUE or section.key=VALUE, got "
-                     f"{item!r}")
-        section, _, name = key.partition(".")
-        (ref_ipopt if section == "ipopt" else ref_sets)[
-            name if section == "ipopt" else key] = yaml.safe_load(value)
+    ipopt = assignments(args.ipopt, "--ipopt", False, ap)
+    sets = assignments(args.sets, "--set", True, ap)
+    reference = assignments(args.reference, "--reference", True, ap)
+    ref_ipopt = {k.partition(".")[2]: v for k, v in reference.items() if k.startswith("ipopt.")}
+    ref_sets = {k: v for k, v in reference.items() if not k.startswith("ipopt.")}
     if args.repeat < 1:
         ap.error(f"--repeat: expected a whole number >= 1, got {args.repeat}")
     if args.probe is not None and args.probe.partition("=")[0] not in PROBES:
@@ -515,35 +517,15 @@ def main(argv: list[str] | None = None) -> int:
                         else [(s, s in ("+mult", "-mult"))]
                 for name, nearby in runs:
                     variants = [(False, ipopt, sets)]
-                    if args.reference:
+                    if reference:
                         variants.append((True, {**ipopt, **ref_ipopt}, {**sets, **ref_sets}))
-                    specs = []
-                    for is_ref, v_ipopt, v_sets in variants:
-                        tag = f"{base.stem}_n{n}_{name}" + "".join(
-                            f"_{k}-{v}" for k, v in [*v_ipopt.items(), *v_sets.items()]) + (
-                            "_reference" if is_ref else "")
-                        folder = tmp / tag
-                        folder.mkdir(parents=True, exist_ok=True)
-                        changes: dict[str, object] = {"transcription.nodes": n,
-                                                      "solver.max_iterations": args.max_iter}
-                        if name != "cold":
-                            changes["solver.initial_guess"] = "library"
-                        if nearby:
-                            changes["speed"] = args.nearby_speed
-                        if v_ipopt:
-                            changes["solver.ipopt"] = {**(data.get("solver") or {}).get(
-                                "ipopt", {}), **v_ipopt}
-                        changes.update(v_sets)
-                        path = write_config(base, folder / "config.yaml", **changes)
-                        specs.append((is_ref, v_ipopt, v_sets, {
-                            "config": str(path), "start": name, "out": str(folder / "out"),
-                            "logdir": str(folder), "log": not args.no_log,
-                            "probe": args.probe}))
+                    specs = [run_spec(base, data, tmp, n, name, nearby, v_ipopt, v_sets,
+                                      is_ref, args) for is_ref, v_ipopt, v_sets in variants]
                     done: list[list[dict]] = [[] for _ in specs]
                     for _ in range(args.repeat):  # in turn, so that both see the same machine
-                        for k, (_, _, _, spec) in enumerate(specs):
+                        for k, spec in enumerate(specs):
                             done[k].append(run_child(spec, args.timeout))
-                    for (is_ref, v_ipopt, v_sets, _), results in zip(specs, done, strict=True):
+                    for (is_ref, v_ipopt, v_sets), results in zip(variants, done, strict=True):
                         r = median_run(results)
                         r.update(config=base.name, nodes=n, start=name, reference=is_ref,
                                  ipopt=v_ipopt or None, sets=v_sets or None, probe=args.probe,
@@ -554,9 +536,8 @@ def main(argv: list[str] | None = None) -> int:
     rel = ratios(rows)
     for q in rel:
         print(f"{q['config']} N={q['nodes']}: {q['run']} / {q['reference']}: iterations "
-              f"{_f(q['iterations_ratio'], '.2f')}, wall {q['wall_ratio']:.2f}"
-              + (f", solve {_f(q['solve_ratio'], '.2f')}, functions "
-                 f"{_f(q['function_ratio'], '.2f')}" if "function_ratio" in q else ""))
+              f"{_f(q['iterations_ratio'], '.2f')}, wall {q['wall_ratio']:.2f}, solve "
+              f"{_f(q['solve_ratio'], '.2f')}, functions {_f(q['function_ratio'], '.2f')}")
     print(json.dumps({"omp_num_threads": os.environ.get("OMP_NUM_THREADS"), "runs": rows,
                       "ratios": rel}))
     return 0

@@ -131,8 +131,7 @@ def test_compiled_per_point_derivatives_equal_casadi(tmp_path, monkeypatch) -> N
     libraries = sorted(p.name for p in tmp_path.glob("*.so"))
     assert [n.split("_")[0] for n in libraries] == ["hess", "hess", "jac", "jac"]
     assert len(told) == 4 and all(t.startswith("[compile] ") for t in told)
-    for assembled in (jac, hess):
-        assert "External" in {fn.class_name() for fn in assembled.find_functions()}
+    assert point_blocks.uses_compiled(jac) and point_blocks.uses_compiled(hess)
     lf, lg = ca.MX.sym("lf"), ca.MX.sym("lg", g.shape[0])
     ref = ca.Function("ref", [x, lf, lg], [ca.jacobian(g, x),
                                            ca.triu(ca.hessian(lf * f + ca.dot(lg, g), x)[0])])
@@ -154,7 +153,7 @@ def test_a_failing_compiler_leaves_the_sx_functions(monkeypatch) -> None:
     told: list[str] = []
     jac, hess = point_blocks.derivative_functions(x, f, g, compiled="always",
                                                   report=told.append)
-    assert "External" not in {f.class_name() for f in jac.find_functions()}
+    assert not point_blocks.uses_compiled(jac, hess)
     assert len(told) == 1 and "not compiled (no C compiler found)" in told[0]  # once
     x0 = _point(x.shape[0])
     J_ref = ca.Function("ref", [x], [ca.jacobian(g, x)])(x0).full()
@@ -172,10 +171,6 @@ def test_compile_decision() -> None:
         point_blocks.compile_decision(1, "sometimes")
 
 
-def _uses_libraries(*functions: ca.Function) -> bool:
-    return any(fn.class_name() == "External" for f in functions for fn in f.find_functions())
-
-
 def test_auto_above_its_limit_uses_only_the_libraries_the_cache_has(tmp_path,
                                                                     monkeypatch) -> None:
     """Too large to compile on the way ("auto" above AUTO_COMPILE_MAX_INSTRUCTIONS): SX until
@@ -187,16 +182,16 @@ def test_auto_above_its_limit_uses_only_the_libraries_the_cache_has(tmp_path,
     monkeypatch.setattr(point_blocks, "AUTO_COMPILE_MAX_INSTRUCTIONS", 0)
     x, f, g = _nlp()
     told: list[str] = []
-    assert not _uses_libraries(*point_blocks.derivative_functions(x, f, g, compiled="auto",
-                                                                  report=told.append))
+    assert not point_blocks.uses_compiled(*point_blocks.derivative_functions(
+        x, f, g, compiled="auto", report=told.append))
     assert not told and not list(tmp_path.glob("*.so"))
-    assert _uses_libraries(*point_blocks.derivative_functions(x, f, g, compiled="always",
-                                                              report=told.append))
+    assert point_blocks.uses_compiled(*point_blocks.derivative_functions(
+        x, f, g, compiled="always", report=told.append))
     assert len(told) == 4  # compiled now
     monkeypatch.setattr(point_blocks, "_LOADED", BuiltOnce(32))  # as a new process
     told.clear()
     jac, hess = point_blocks.derivative_functions(x, f, g, compiled="auto", report=told.append)
-    assert _uses_libraries(jac, hess) and not told
+    assert point_blocks.uses_compiled(jac, hess) and not told
     x0 = _point(x.shape[0])
     J_ref = ca.Function("ref", [x], [ca.jacobian(g, x)])(x0).full()
     assert np.max(np.abs(jac(x0, np.zeros(0))[1].full() - J_ref)) <= 1e-12 * np.max(

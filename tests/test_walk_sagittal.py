@@ -237,9 +237,10 @@ def test_block_derivatives_equal_casadis(tmp_path: Path, compiled: str, monkeypa
     J_ref = ca.Function("j", [nlp.x], [ca.jacobian(nlp.g, nlp.x)])(x)
     J = nlp.info["jac_g"](x, np.zeros(0))[1].full()
     assert np.max(np.abs(J - J_ref.full())) <= 1e-12 * np.max(np.abs(J_ref.full()))
+    from predyn.transcription import point_blocks
+
     for name in ("jac_g", "hess_lag"):
-        kinds = {fn.class_name() for fn in nlp.info[name].find_functions()}
-        assert ("External" in kinds) == (compiled == "always")
+        assert point_blocks.uses_compiled(nlp.info[name]) == (compiled == "always")
 
 
 def test_linear_midpoints_are_node_means_except_where_bounds_fix_them(tmp_path: Path) -> None:

@@ -109,10 +109,9 @@ def compile_function(f: ca.Function, *, cache_dir: Path | str | None = None,
     cc, version = _compiler()
     flags = [*BASE_FLAGS, opt_level]
     source = generate_source(f, derivative_order) if key is None else None
-    fingerprint = key() if callable(key) else key
-    digest = hashlib.sha256("\n".join([
-        source if key is None else f"key {derivative_order} {fingerprint}", cc, version,
-        *flags]).encode()).hexdigest()
+    identity = source if source is not None else (
+        f"key {derivative_order} {key() if callable(key) else key}")
+    digest = hashlib.sha256("\n".join([identity, cc, version, *flags]).encode()).hexdigest()
     library = folder / f"{stem}_{digest[:20]}.so"
     if not library.is_file():
         if not build:
@@ -120,8 +119,7 @@ def compile_function(f: ca.Function, *, cache_dir: Path | str | None = None,
         folder.mkdir(parents=True, exist_ok=True)
         if on_build is not None:
             on_build(library)
-        _build(source if source is not None else generate_source(f, derivative_order),
-               library, cc, flags)
+        _build(source or generate_source(f, derivative_order), library, cc, flags)
     return ca.external(f.name(), str(library))
 
 

@@ -22,7 +22,8 @@ _SNAP = 1e-13  # |x| below this prints as 0 (round-off of sums that cancel exact
 
 def quoteattr(value: str) -> str:
     """``value`` as a double-quoted XML attribute. (Written out rather than taken from
-    ``xml.sax.saxutils``, whose import pulls in urllib, http and email: 50 ms of every run.)"""
+    ``xml.sax.saxutils``, whose import pulls in urllib and http: ~30 ms of every run, measured
+    with ``python -X importtime`` after predyn's other imports.)"""
     for raw, escaped in (("&", "&amp;"), ("<", "&lt;"), (">", "&gt;"), ('"', "&quot;"),
                          ("\n", "&#10;"), ("\r", "&#13;"), ("\t", "&#9;")):
         value = value.replace(raw, escaped)

@@ -38,11 +38,11 @@ cached on disk): ``compiled="always"`` does, ``"auto"`` does when an NLP's per-p
 derivatives total at most :data:`AUTO_COMPILE_MAX_INSTRUCTIONS` SX instructions (gcc takes
 ~0.3 s per 1000 at -O1, a fifth of that at -O0, which functions above
 :data:`COMPILE_O1_MAX_INSTRUCTIONS` get; the sagittal walk's 14.7 k compile in ~3 s,
-human55's 485 k in ~1 min)
-and otherwise uses the libraries the cache already has (one run with ``"always"`` fills
-it), ``"never"`` evaluates them in CasADi's SX virtual machine. Compiled, a per-point Hessian of
-the inverse dynamics runs 7-10 times faster (sagittal 4.2 -> 0.56 ms over 101 points,
-human55 52 -> 5.0 ms over 25; ``scripts/bench_nlp_functions.py --per-point``).
+human55's 485 k in ~35 s) and otherwise uses the libraries the cache already has (one run
+with ``"always"`` fills it); ``"never"`` evaluates them in CasADi's SX virtual machine.
+Compiled, a per-point Hessian of the inverse dynamics runs 5-8 times faster (sagittal 4.0
+-> 0.53 ms over 101 points, human55 49 -> 8.8 ms over 25 at -O0;
+``scripts/bench_nlp_functions.py --per-point``).
 
 Only calls of a ``map`` of one SX function with dense inputs are lifted (y holds each
 output's nonzeros); other calls stay in the light graph. A call whose inputs depend on
@@ -76,9 +76,10 @@ AUTO_COMPILE_MAX_INSTRUCTIONS = 20_000
 #: change to _point_jacobian or _point_hessian must raise it.
 PER_POINT_FORMAT = 1
 #: Functions above this many SX instructions are compiled with gcc -O0 instead of -O1:
-#: human55's per-point Hessian of the inverse dynamics (327 k) takes 22 s instead of 104 s
-#: to compile and runs 2x slower (9.8 against 5.0 ms over 25 points; 52 ms in the SX
-#: machine), which pays back the 82 s saved only after ~17 000 iterations.
+#: human55's per-point Hessian of the inverse dynamics (327 k) takes 23 s instead of 99 s
+#: to compile and runs ~2x slower (8.8 against 4.1 ms over 25 points; 49-52 ms in the SX
+#: machine; ``scripts/bench_nlp_functions.py configs/walk.yaml --per-point [--all-O1]`` on an
+#: empty cache), which pays back the ~76 s saved only after thousands of iterations.
 COMPILE_O1_MAX_INSTRUCTIONS = 50_000
 #: gcc's time per SX instruction (s) at -O1 and -O0, measured on the walks' functions: the
 #: estimate the compile message gives.
@@ -280,6 +281,13 @@ def _per_point_function(kind: str, pp: _PerPoint, compiled: bool | None,
     return c.function if c.function is not None else pp.function
 
 
+def uses_compiled(*functions: ca.Function | None) -> bool:
+    """Whether any of ``functions`` (an NLP's assembled ``jac_g``, ``hess_lag``) calls a
+    compiled per-point function (a loaded C library)."""
+    return any(inner.class_name() == "External" for f in functions if f is not None
+               for inner in f.find_functions())
+
+
 def _per_points(calls: list[_Call], hessian: bool) -> list[tuple[str, _PerPoint]]:
     """The per-point derivative functions the assembled derivatives of ``calls`` use."""
     out = [("jacobian", _cached("jacobian", c.base, _point_jacobian)) for c in calls]
@@ -407,14 +415,14 @@ def derivative_functions(x: ca.MX, f: ca.MX, g: ca.MX, jacobian: bool = True,
     du_dx = ca.jacobian(lifted.u, x)
     linear_u = not ca.depends_on(du_dx, x)
     hessian = hessian and linear_u
-    use_c = compile_decision(sum(pp.function.n_instructions() for _, pp in {
-        (kind, hash(pp.base)): (kind, pp) for kind, pp in _per_points(lifted.calls, hessian)
-    }.values()), compiled)
+    distinct = {(kind, hash(pp.base)): pp for kind, pp in _per_points(lifted.calls, hessian)}
+    use_c = compile_decision(sum(pp.function.n_instructions() for pp in distinct.values()),
+                             compiled)
     xs = ca.MX.sym("x", nx)
     y, per_call = _evaluate(lifted, xs)
-    # the inputs are linear in x for the Hessian, so dU/dx is a constant: no call for it
-    U = (ca.MX(ca.Function("du_dx", [x], [du_dx])(np.zeros(nx))) if linear_u
-         else ca.Function("du_dx", [x], [du_dx])(xs))
+    du_dx_of = ca.Function("du_dx", [x], [du_dx])
+    # inputs linear in x (as the Hessian needs) make du/dx a constant: no call for it
+    U = ca.MX(du_dx_of(np.zeros(nx))) if linear_u else du_dx_of(xs)
     y_of = _slices(lifted.calls, lambda c: sum(o.nnz() for o in c.outputs))
     u_of = _slices(lifted.calls, lambda c: sum(i.numel() for i in c.inputs))
     D = [_jacobian_blocks(c, v, use_c, report)
