@@ -26,7 +26,11 @@ ground: {kind: incline, angle: -5.0}   # deg; negative: downhill
 # (docs/walking.md, Results "A cost on the actuators' power"). The spine's effort counted
 # once: human55 bends at four levels in series where one lumbar actuator of 300 N m carries
 # the moment in the sources, so each level's effort is weighted tau_max^2 / (4 * 300^2)
-# (flexion 250, bending 200, rotation 100 N m; docs/walking.md, Results).
+# (flexion 250, bending 200, rotation 100 N m; docs/walking.md, Results). The arms below
+# the girdle are priced as torque actuators, as PredSim prices its arm actuators against
+# its muscles (excitation weight 1e6 over 8 actuators against activation weight 2000 over
+# 92 muscles: ~10^3 per DOF): weight 1000 on shoulder, elbow and wrist. Without it the
+# arms are a cheap counterweight and are held behind the back (docs/walking.md, Results).
 measure:
   kind: effort
   passive_weight: 3.0
@@ -35,13 +39,21 @@ measure:
   joint_weights: {l5s1_flexion: 0.1736, l5s1_bending: 0.1111, l5s1_rotation: 0.0278,
                   l3l4_flexion: 0.1736, l3l4_bending: 0.1111, l3l4_rotation: 0.0278,
                   t12l1_flexion: 0.1736, t12l1_bending: 0.1111, t12l1_rotation: 0.0278,
-                  t6t7_flexion: 0.1736, t6t7_bending: 0.1111, t6t7_rotation: 0.0278}
+                  t6t7_flexion: 0.1736, t6t7_bending: 0.1111, t6t7_rotation: 0.0278,
+                  left_shoulder_flexion: 1000, left_shoulder_abduction: 1000,
+                  left_shoulder_rotation: 1000, left_elbow_flexion: 1000,
+                  left_elbow_pronation: 1000, left_wrist_flexion: 1000,
+                  left_wrist_deviation: 1000}
 # Physiology (docs/walking.md, "Physiology"): passive joint moments in the equations of
 # motion (Riener & Edrich legs, Anderson & Pandy limit torques, PredSim damping), first-order
 # torque actuators whose excitations the effort counts (t_a = 35 ms), and legs that cannot
 # cross. None of it comes from gait data. The toe joint's own spring (D'Hondt et al. 2024,
 # 1 N m/rad), not the 25 N m/rad that lumps the plantar fascia in: that one also holds the
 # toes down when the lifting foot has let its load go (docs/walking.md, Physiology).
+# Arms cannot pass through the trunk: elbow and wrist stay outside the drawn pelvis, lumbar
+# and lower-thorax segments (docs/walking.md, Physiology). With the arms priced as
+# actuators they hang and swing, and without it the hanging hand sweeps into the pelvis.
+arm_clearance: true
 passive_moments: {scale: 1.0, legs: riener-edrich, mtp: dhondt2024}
 actuators: {time_constant: 0.035}
 # 12 intervals (44 ms each): the 55-DOF cost per iteration grows with the mesh (docs/walking.md).

@@ -45,6 +45,10 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # as metabolic-like work
     python scripts/walk_probes.py yaw-chain DIR                # pelvis, thorax and head
                                                                # yaw of a walk
+    python scripts/walk_probes.py carried-arms [--out DIR]     # 55 DOF, the girdle on a
+                                                               # spring, the arms priced
+    python scripts/walk_probes.py arm-actuators [--out DIR]    # 55 DOF, the arms below the
+                                                               # girdle priced x100-x3000
 
 - ``ankle-bound``: ``configs/walk_sagittal.yaml`` with the ankle's upper bound moved from +20
   to +35 deg (its holdable range widened after it is computed), once with the shipped
@@ -118,6 +122,14 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
   as every passive element, in the passive-moment cost): a girdle that carries the arm's
   weight on its tissues, as the sources' models weld it to the thorax (their shoulder joint
   is thorax to humerus) -- do the arms then hang?
+- ``carried-arms``: both at once, as PredSim's torque-driven arms are: the clavicles on the
+  stiffer ``GIRDLE_SPRINGS`` spring (the sources weld the girdle to the thorax) and the
+  shoulder's, elbow's and wrist's effort weighted ``CARRIED_ARM_WEIGHTS`` (PredSim prices
+  its arm excitations far above the rest): with the girdle carrying the arm and the arm's
+  own torques dear, do the arms hang and swing as damped pendulums?
+- ``arm-actuators``: ``configs/walk.yaml`` from the library with the effort of the arms
+  below the girdle (shoulder, elbow, wrist) weighted ``ARM_ACTUATOR_WEIGHTS`` and the
+  clavicles' 1 (``girdle_priced(1, w)``): the dose of the shipped arm weight (1000).
 - ``hip-rotation-spring``: the same with ``HIP_ROTATION_SPRINGS`` N m/rad on both hips'
   rotation (hip rotators that resist being stretched from neutral; no published value):
   does the pelvis then turn less?
@@ -196,6 +208,12 @@ def predict(config: Path, out: Path, keys: dict[str, object],
             "ankle_max_deg": max(r[1] for n, r in ranges.items() if n.endswith("ankle_flexion")),
             "pelvic_rotation_range_deg": features.get("pelvic_rotation_range"),
             "pelvic_tilt_range_deg": features.get("pelvic_tilt_range"),
+            "pelvic_obliquity_range_deg": features.get("pelvic_obliquity_range"),
+            "step_width_m": features.get("step_width"),
+            "vgrf_maxima": features.get("vgrf_local_maxima"),
+            "vgrf_peaks_bw": (features.get("vgrf_first_peak"), features.get("vgrf_valley"),
+                              features.get("vgrf_second_peak")),
+            "arm_leg_r": features.get("arm_leg_antiphase_r"),
             "within_2sd": f"{result['summary']['features_within_2sd']}/"
                           f"{result['summary']['features_judged']}",
             "knee_swing_peak_deg": features.get("knee_swing_peak"),
@@ -561,11 +579,12 @@ SPINE_ROTATION_SPRINGS = (4 * 18.85, 8 * 18.85)
 
 
 def with_springs(out: Path, part: str | tuple[str, ...], stiffnesses: tuple[float, ...],
-                 label: str) -> dict[str, dict[str, object]]:
-    """``configs/walk.yaml`` with a linear spring of each stiffness about 0 on every DOF
-    whose name contains ``part`` (a tuple: the DOF of those names), on top of its passive
-    element, in the equations of motion and in the passive-moment cost as every passive
-    element; its figures."""
+                 label: str, keys: dict[str, object] | None = None,
+                 ) -> dict[str, dict[str, object]]:
+    """``configs/walk.yaml`` (with dotted ``keys`` set) with a linear spring of each
+    stiffness about 0 on every DOF whose name contains ``part`` (a tuple: the DOF of those
+    names), on top of its passive element, in the equations of motion and in the
+    passive-moment cost as every passive element; its figures."""
     from predyn.task import passive as passive_task
 
     plain = passive_module.human55_passive_joints
@@ -579,7 +598,7 @@ def with_springs(out: Path, part: str | tuple[str, ...], stiffnesses: tuple[floa
         # where the walk and the force element call it (each imported it by name)
         with patch.object(passive_task, "human55_passive_joints", sprung), \
                 patch.object(walk, "human55_passive_joints", sprung):
-            rows[label.format(k)] = predict(WALK, out / f"k{k:g}", {})
+            rows[label.format(k)] = predict(WALK, out / f"k{k:g}", keys or {})
     return rows
 
 
@@ -588,6 +607,28 @@ def girdle_spring(out: Path) -> dict[str, object]:
     for row, k in zip(rows.values(), GIRDLE_SPRINGS, strict=True):
         row["girdle_load"] = girdle_load(out / f"k{k:g}")
     return rows
+
+
+#: carried-arms: the shoulder's, elbow's and wrist's effort weights
+CARRIED_ARM_WEIGHTS = (100.0, 1000.0)
+
+
+def carried_arms(out: Path) -> dict[str, object]:
+    rows = {}
+    for w in CARRIED_ARM_WEIGHTS:
+        rows |= with_springs(out / f"arm_x{w:g}", "_clavicle_", GIRDLE_SPRINGS[-1:],
+                             f"clavicle spring {{:g}} N m/rad, arm x{w:g}",
+                             girdle_priced(1.0, w))
+    return rows
+
+
+#: arm-actuators: the shoulder's, elbow's and wrist's effort weights, the clavicles' at 1
+ARM_ACTUATOR_WEIGHTS = (100.0, 300.0, 1000.0, 3000.0)
+
+
+def arm_actuators(out: Path) -> dict[str, object]:
+    return {f"shoulder to wrist x{w:g}": predict(WALK, out / f"x{w:g}", girdle_priced(1.0, w))
+            for w in ARM_ACTUATOR_WEIGHTS}
 
 
 def hip_rotation_spring(out: Path) -> dict[str, object]:
@@ -754,7 +795,8 @@ SOLVE_PROBES = {"ankle-bound": ankle_bound, "hip-rotation": hip_rotation,
                 "heel-off": heel_off, "girdle-weights": girdle_weights,
                 "girdle-spring": girdle_spring, "hip-rotation-spring": hip_rotation_spring,
                 "spine-rotation-spring": spine_rotation_spring,
-                "work-cost": work_cost}
+                "work-cost": work_cost, "carried-arms": carried_arms,
+                "arm-actuators": arm_actuators}
 #: probes that read walk folders instead: how many, and the probe
 FOLDER_PROBES = {"free-moment": (1, free_moment), "yaw-momentum": (1, yaw_momentum),
                  "effort-split": (2, effort_split), "power-from": (1, power_from),

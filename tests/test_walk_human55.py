@@ -77,8 +77,9 @@ def test_nlp_is_well_posed(tmp_path: Path) -> None:
 
 def test_the_arms_are_kept_outside_the_trunk(tmp_path: Path) -> None:
     """arm_clearance: true: a row per elbow and wrist at every point but the last (the
-    mirror's image of the first), >= 1; off (the default), no rows but the check kept for
-    the summary; the kinematic guess's hanging arms satisfy them."""
+    mirror's image of the first), >= 1; off (the schema's default; the shipped 55-DOF walks
+    set it), no rows but the check kept for the summary; the kinematic guess's hanging arms
+    satisfy them."""
     from predyn.skeleton.human55 import arm_trunk_clearances
 
     data = human55_walk_data(4, arm_clearance=True)
@@ -93,7 +94,10 @@ def test_the_arms_are_kept_outside_the_trunk(tmp_path: Path) -> None:
     assert np.all(nlp.lbg[rows] == 1.0) and np.all(np.isinf(nlp.ubg[rows]))
     g0 = np.asarray(ca.Function("g", [nlp.x], [nlp.g])(nlp.x0)).ravel()
     assert g0[rows].min() >= 1.0
-    off = _prediction(tmp_path, nodes=4)
+    data = human55_walk_data(4, arm_clearance=False)
+    data["solver"] = {**data.get("solver", {}), "progress_every": 0}
+    off = walk.build(load_config(write_config(tmp_path, data, "off.yaml")), tmp_path / "off",
+                     log=None)
     assert not any(isinstance(c, BodyClearance) for c in off.problem.constraints)
     assert off.arm_check is not None and off.arm_check.points == pred.arm_check.points
 
@@ -167,38 +171,37 @@ def test_shipped_config_converges(tmp_path: Path) -> None:
 
     result = compare_folder(tmp_path / "out", figure=False)
     f = {x["name"]: x["value"] for x in result["features"] if x["available"]}
-    assert result["summary"]["features_within_2sd"] >= 24
-    # 50.8 deg with the power cost and the spine counted once (44.7 with the power cost
-    # alone, 46 before it, 53 before the passive-moment and acceleration costs): the
-    # issue's band is 50-70 deg (docs/walking.md, Results)
+    assert result["summary"]["features_within_2sd"] >= 23  # 24/33 (25 with the arms held back)
+    # 51.7 deg since the arms are priced as actuators (50.8 before, 44.7 with the power cost
+    # alone, 53 before the passive-moment and acceleration costs): the issue's band is 50-70
+    # deg (docs/walking.md, Results)
     assert 49.0 <= f["knee_swing_peak"] <= 70.0
     assert 66.0 <= f["knee_swing_peak_timing"] <= 78.0
     assert f["knee_terminal_swing_min"] < 10.0
     # the ankle pushes off since the toe joint's own spring (+5.9 deg before, normal -20)
     assert f["ankle_pushoff_plantarflexion"] <= -10.0
-    # a known flaw, measured: an arm touches the trunk (0.72; arm_clearance is off by
-    # default; docs/walking.md, Physiology). When this fails the walk keeps its arms out:
-    # say so in the docs and assert >= 1 here
-    assert 0.0 <= s["arm_clearance_min"] < 1.0
+    # arm_clearance: true keeps elbows and wrists out of the trunk (the smooth minimum at
+    # the collocation points; the summary samples a finer grid)
+    assert s["arm_clearance_min"] >= 0.95
+    # the arms hang and swing in antiphase with the legs since they are priced as actuators
+    # (shoulder arc 56 deg, abduction <= 17, elbow <= 10; before, held behind the back: 8 deg)
     assert f["shoulder_abduction_max"] <= 25.0 and f["elbow_flexion_max"] <= 60.0
-    # the shoulder swings through 8.2 deg only, held back (the issue asks >= 10 deg; 17 with
-    # the power cost alone): the arm swings at the elbow (3.5-52.5 deg)
-    assert f["shoulder_flexion_arc"] >= 6.0 and f["arm_leg_antiphase_r"] < 0.0
-    assert 0.05 <= f["step_width"] <= 0.16
-    # two GRF peaks and two small maxima, at 6 % and 26 % of the cycle (docs/walking.md)
-    assert f["vgrf_local_maxima"] <= 4
-    assert 1.0 <= f["vgrf_first_peak"] <= 1.3 and 1.0 <= f["vgrf_second_peak"] <= 1.3
+    assert f["shoulder_flexion_arc"] >= 10.0 and f["arm_leg_antiphase_r"] < 0.0
+    # known flaw, measured: the step is wide (0.207 m, normal 0.10 +- 0.03; 0.125 with the
+    # arms held back): it widens with the arms' price (docs/walking.md, Results)
+    assert 0.05 <= f["step_width"] <= 0.25
+    # two GRF peaks and a small maximum more (docs/walking.md)
+    assert f["vgrf_local_maxima"] <= 3
+    assert 1.0 <= f["vgrf_first_peak"] <= 1.3 and 1.0 <= f["vgrf_second_peak"] <= 1.35
     assert 0.6 <= f["vgrf_valley"] <= 0.9
     assert f["knee_moment_zigzag"] <= 0.2
-    assert f["pelvic_tilt_range"] <= 8.5  # 7.8 deg, 2 SD is 7.0
-    assert f["pelvic_obliquity_range"] <= 12.6  # 11.6 deg, within 2 SD since the power cost
-    assert f["pelvic_rotation_range"] <= 45.0  # 41 deg (2 SD: 20; 75 before the power cost)
+    assert f["pelvic_tilt_range"] <= 7.0  # 3.5 deg, within 2 SD (7.8 with the arms held back)
+    assert f["pelvic_obliquity_range"] <= 17.0  # 16.1 deg (2 SD: 12.6; 11.6 before)
+    assert f["pelvic_rotation_range"] <= 50.0  # 46 deg (2 SD: 20; 41 before)
     r = result["summary"]["curve_r"][result["summary"]["primary_set"]]
-    # 0.97 / 0.98 / 0.91 / 0.99 since the power cost (0.80 / 0.87 / 0.89 / 0.99 before)
-    assert r["vgrf_bw"] >= 0.95 and r["hip_flexion"] >= 0.93 and r["knee_flexion"] >= 0.95
-    assert r["ankle_dorsiflexion"] >= 0.88
-
-
+    # 0.99 / 0.97 / 0.96 / 0.99 (0.97 / 0.98 / 0.91 / 0.99 with the arms held back)
+    assert r["vgrf_bw"] >= 0.95 and r["hip_flexion"] >= 0.95 and r["knee_flexion"] >= 0.95
+    assert r["ankle_dorsiflexion"] >= 0.93
 
 
 def test_the_shipped_stair_starts_from_its_entry_and_clears_the_nosings(tmp_path: Path) -> None:
@@ -276,10 +279,12 @@ WALKING_CONFIGS = ("walk", "walk_fast", "walk_backpack", "walk_slope", "walk_slo
                    "stride", "stride_knee_brace", "stride_weak_ankle")
 
 
-def test_the_spine_s_effort_is_counted_once(tmp_path: Path) -> None:
+def test_the_spine_s_effort_is_counted_once_and_the_arms_priced(tmp_path: Path) -> None:
     """The shipped spine weights are tau_max,i^2 / (4 * 300^2): the four levels together pay
     what the sources' one lumbar actuator of 300 N m pays, whatever the model's limits are;
-    every 55-DOF walking config carries the level walk's measure."""
+    the arms below the girdle (shoulder, elbow, wrist; both sides through the twin) are
+    priced 1000, the clavicles 1; every 55-DOF walking config carries the level walk's
+    measure and keeps the arms out of the trunk."""
     pred = walk.build(load_config(write_config(tmp_path, human55_walk_data(4), "w.yaml")),
                       tmp_path / "out", log=None)
     names = [pred.skeleton.dof_names[i] for i in pred.problem.actuated]
@@ -287,11 +292,19 @@ def test_the_spine_s_effort_is_counted_once(tmp_path: Path) -> None:
     measure = config_data(WALK55_CONFIG)["measure"]
     weights = measure["joint_weights"]
     spine = HUMAN55_DOF_GROUPS["spine"]
-    assert sorted(weights) == sorted(spine) and len(spine) == 12
+    arm = [dof for part in ("shoulder", "elbow", "wrist")
+           for dof in HUMAN55_DOF_GROUPS[f"left_{part}"]]
+    assert sorted(weights) == sorted([*spine, *arm]) and len(spine) == 12 and len(arm) == 7
     for name in spine:
         assert weights[name] == pytest.approx(limits[name] ** 2 / (4 * 300.0**2), abs=1e-4)
-    # and the NLP's effort carries them, weight 1 on every other actuated DOF
+    assert all(weights[name] == 1000.0 for name in arm)
+    # and the NLP's effort carries them on both sides, weight 1 on every other actuated DOF
+    # (the clavicles among them)
+    twin = {n: n.replace("right_", "left_") for n in names}
     effort = next(m for _, m in pred.problem.measure.terms if isinstance(m, ExcitationSquare))
-    np.testing.assert_allclose(effort.weights, [weights.get(n, 1.0) for n in names])
+    np.testing.assert_allclose(effort.weights, [weights.get(twin[n], 1.0) for n in names])
+    assert effort.weights[names.index("right_clavicle_elevation")] == 1.0
+    assert effort.weights[names.index("right_elbow_flexion")] == 1000.0
     for name in WALKING_CONFIGS:
-        assert config_data(WALK55_CONFIG.parent / f"{name}.yaml")["measure"] == measure, name
+        data = config_data(WALK55_CONFIG.parent / f"{name}.yaml")
+        assert data["measure"] == measure and data["arm_clearance"] is True, name
