@@ -73,8 +73,9 @@ GAITS = {"human55_walk_1.3": (ROOT / "configs" / "walk.yaml",
 #: the declared arm ranges of the arms-down continuation (deg; each applies to both sides)
 ARMS_DOWN = {"left_shoulder_abduction": [-10.0, 30.0], "left_elbow_flexion": [0.0, 60.0]}
 #: the arms-hanging continuation's: arms-down's with the shoulder's flexion too (arms-down
-#: lets the arms rise forward, overhead from the cold walk)
-ARMS_HANGING = {**ARMS_DOWN, "left_shoulder_flexion": [-30.0, 30.0]}
+#: lets the arms rise forward, overhead from the cold walk); the ranges a cold walk holds its
+#: arms to first (``walk.ARMS_HELD``)
+ARMS_HANGING = {k: list(v) for k, v in walk.ARMS_HELD.items()}
 #: the declared pelvis rotation range of the pelvis-held continuation (deg)
 PELVIS_HELD = {"pelvis_rotation": [-10.0, 10.0]}
 #: each held-and-released continuation's declared ranges

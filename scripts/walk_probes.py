@@ -122,14 +122,16 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
   as every passive element, in the passive-moment cost): a girdle that carries the arm's
   weight on its tissues, as the sources' models weld it to the thorax (their shoulder joint
   is thorax to humerus) -- do the arms then hang?
-- ``carried-arms``: both at once, as PredSim's torque-driven arms are: the clavicles on the
+- ``carried-arms``: both at once (without the arms' trunk clearance, as the dose was
+  measured), as PredSim's torque-driven arms are: the clavicles on the
   stiffer ``GIRDLE_SPRINGS`` spring (the sources weld the girdle to the thorax) and the
   shoulder's, elbow's and wrist's effort weighted ``CARRIED_ARM_WEIGHTS`` (PredSim prices
   its arm excitations far above the rest): with the girdle carrying the arm and the arm's
   own torques dear, do the arms hang and swing as damped pendulums?
 - ``arm-actuators``: ``configs/walk.yaml`` from the library with the effort of the arms
   below the girdle (shoulder, elbow, wrist) weighted ``ARM_ACTUATOR_WEIGHTS`` and the
-  clavicles' 1 (``girdle_priced(1, w)``): the dose of the shipped arm weight (1000).
+  clavicles' 1 (``girdle_priced(1, w)``), without the arms' trunk clearance: the dose of the
+  shipped arm weight (1000), and where the free arms go.
 - ``hip-rotation-spring``: the same with ``HIP_ROTATION_SPRINGS`` N m/rad on both hips'
   rotation (hip rotators that resist being stretched from neutral; no published value):
   does the pelvis then turn less?
@@ -618,7 +620,7 @@ def carried_arms(out: Path) -> dict[str, object]:
     for w in CARRIED_ARM_WEIGHTS:
         rows |= with_springs(out / f"arm_x{w:g}", "_clavicle_", GIRDLE_SPRINGS[-1:],
                              f"clavicle spring {{:g}} N m/rad, arm x{w:g}",
-                             girdle_priced(1.0, w))
+                             {**girdle_priced(1.0, w), "arm_clearance": False})
     return rows
 
 
@@ -627,7 +629,8 @@ ARM_ACTUATOR_WEIGHTS = (100.0, 300.0, 1000.0, 3000.0)
 
 
 def arm_actuators(out: Path) -> dict[str, object]:
-    return {f"shoulder to wrist x{w:g}": predict(WALK, out / f"x{w:g}", girdle_priced(1.0, w))
+    return {f"shoulder to wrist x{w:g}": predict(
+                WALK, out / f"x{w:g}", {**girdle_priced(1.0, w), "arm_clearance": False})
             for w in ARM_ACTUATOR_WEIGHTS}
 
 

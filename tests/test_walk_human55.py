@@ -102,6 +102,48 @@ def test_the_arms_are_kept_outside_the_trunk(tmp_path: Path) -> None:
     assert off.arm_check is not None and off.arm_check.points == pred.arm_check.points
 
 
+def test_the_arms_held_config_declares_hanging_arms_and_keeps_the_config_s_ranges(
+        tmp_path: Path) -> None:
+    data = human55_walk_data(4, joint_ranges={"left_elbow_flexion": [5.0, 40.0]})
+    cfg = load_config(write_config(tmp_path, data, "w.yaml"))
+    held = walk.arms_held_config(cfg)
+    assert held.joint_ranges["left_elbow_flexion"] == (5.0, 40.0)  # the config's own
+    assert held.joint_ranges["left_shoulder_flexion"] == walk.ARMS_HELD["left_shoulder_flexion"]
+    assert "right_shoulder_flexion" not in held.joint_ranges  # a step: the twin applies
+    both = walk.arms_held_config(cfg, both_sides=True)  # a stride's ranges have no twins
+    assert both.joint_ranges["right_shoulder_abduction"] == (-10.0, 30.0)
+    assert cfg.joint_ranges == {"left_elbow_flexion": (5.0, 40.0)}  # the config unchanged
+    # the held walk's bounds: both arms within the ranges, the rest of the model as it was
+    pred = walk.build(held, tmp_path / "o", log=None)
+    free = walk.build(cfg, tmp_path / "f", log=None)
+    names = pred.skeleton.dof_names
+    for side in ("left", "right"):
+        i = names.index(f"{side}_shoulder_abduction")
+        assert np.degrees(pred.problem.bounds.q_upper[i]) == pytest.approx(30.0)
+        assert np.degrees(free.problem.bounds.q_upper[i]) > 30.0
+    j = names.index("left_hip_flexion")
+    assert pred.problem.bounds.q_upper[j] == free.problem.bounds.q_upper[j]
+
+
+class _Held(Exception):
+    pass
+
+
+def test_a_cold_walk_holds_its_arms_first(tmp_path: Path,
+                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    """--cold on human55: the arms start at rest (the sagittal stage has none), so the walk
+    is solved with them held first."""
+    def held(pred, guess, out, log):  # noqa: ANN001, ANN202
+        raise _Held(pred.config.name)
+
+    monkeypatch.setattr(walk, "solve_arms_held_first", held)
+    data = human55_walk_data(4)
+    data["solver"] = {**data["solver"], "progress_every": 0, "max_iterations": 5}
+    cfg = load_config(write_config(tmp_path, data, "w.yaml"))
+    with pytest.raises(_Held):
+        walk.run(cfg, tmp_path / "cold", log=None, cold=True, plots=False)
+
+
 def test_arm_clearance_on_a_model_without_arms_is_an_error(tmp_path: Path) -> None:
     from predyn.errors import ConfigError
     from tests.conftest import sagittal_walk_data

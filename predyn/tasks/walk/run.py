@@ -612,6 +612,7 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
     pred = build(cfg, out, log=log)
     pred.study.name = f"{pred.skeleton.nv}-DOF model"  # names the stage in the progress
     guess = kinematic_guess(pred)
+    arms_at_rest = True  # (the guess's arms hang still unless a library gait lends its own)
     start = cfg.solver.initial_guess
     if start == "library":
         # (a stair matches only a stair entry: see predyn.tasks.walk.library)
@@ -636,12 +637,13 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
             rest = gait_library.any_gait(pred) if (cfg.solver.initial_guess == "library"
                                                    and not cold and not pred.is_stride) else None
             guess = guess_from(pred, first, rest=rest.solution if rest else None)
+            arms_at_rest = rest is None
             # (the title carries the start: see solve_from_library)
             pred.study.name = f"{pred.skeleton.nv}-DOF model from the sagittal stage"
         elif log is not None:
             print("[stage] sagittal stage did not converge; starting from the pattern",
                   file=log)
-    step = solve_from(pred, guess, out, log)
+    step = solve_from(pred, guess, out, log, hold_arms=arms_at_rest)
     step, _ = postprocess(pred, step, out, t0, plots)
     return step
 
@@ -753,16 +755,68 @@ def solve_warm_from(cfg: WalkConfig, start: Solution, out: Path | None, log: Tex
 STAIR_FIRST_RISE = 0.03
 
 
+#: Declared arm ranges (deg; each for both sides) of the first solve of a walk whose arms
+#: start at rest: held hanging, then released (:func:`solve_arms_held_first`).
+ARMS_HELD = {"left_shoulder_abduction": (-10.0, 30.0), "left_elbow_flexion": (0.0, 60.0),
+             "left_shoulder_flexion": (-30.0, 30.0)}
+
+
+def arms_held_config(cfg: WalkConfig, both_sides: bool = False) -> WalkConfig:
+    """The config with the arms held by :data:`ARMS_HELD` (the config's own ranges of those
+    DOF kept); ``both_sides``: named for the right arm too (a stride's ranges have no
+    twins)."""
+    held = dict(ARMS_HELD)
+    if both_sides:
+        held |= {k.replace("left_", "right_", 1): v for k, v in ARMS_HELD.items()}
+    data = cfg.model_dump()
+    data["joint_ranges"] = {**{k: list(v) for k, v in held.items()}, **data["joint_ranges"]}
+    held = WalkConfig.model_validate(data)
+    held._source = config_path(cfg)
+    return held
+
+
+def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001
+                          log: TextIO | None) -> Solution:
+    """The walk from a guess whose arms hang still: solved first with the arms held hanging
+    (:data:`ARMS_HELD`, declared ranges), then, warm from that, with the config's own ranges.
+
+    From arms at rest the 55-DOF iterates fling the arms and end in a poor optimum (under
+    the shipped measure, which prices the arms' torques ×1000); measured on
+    ``configs/walk.yaml --cold``, 446 iterations to objective 1.216 s with the arms abducted
+    to 86° and the feet 0.75 m apart; held, then released, 146 + 36 iterations to 0.2069 s,
+    1.3 % above the library's optimum (docs/walking.md, Initial guess). Nothing of the hold
+    stays in the problem. A held solve that does not converge is not a start: the walk is
+    then solved from the guess directly.
+    """
+    held = build(arms_held_config(pred.config, both_sides=pred.is_stride), out, log=log)
+    held.study.name = f"{pred.study.name or 'walk'}, the arms held"
+    if log is not None:
+        print("[stage] the arms held hanging first (declared ranges), then released",
+              file=log)
+    first = held.study.solve(ground_start(held, guess))
+    if not first.converged:
+        if log is not None:
+            print("[stage] the held solve did not converge; solving with the arms free",
+                  file=log)
+        return pred.study.solve(ground_start(pred, guess), keep_failed=out)
+    return pred.study.solve(ground_start(pred, first.resampled_guess(pred.horizon_time)),
+                            warm_start=True, keep_failed=out)
+
+
 def solve_from(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001 - GuessProvider
-               log: TextIO | None) -> Solution:
+               log: TextIO | None, hold_arms: bool = False) -> Solution:
     """Solve the walk from a level-ground guess; a stair by continuation in its rise.
 
     Measured on the sagittal model: the 0.17 m stair from the level gait pattern ends
     locally infeasible (676 iterations), while a 0.03 m stair solves from it and the 0.17 m
     stair from that (130 + 153 iterations). The first stage is the same walk on a stair of
-    :data:`STAIR_FIRST_RISE`.
+    :data:`STAIR_FIRST_RISE`. ``hold_arms`` (the guess's arms hang still): a model with
+    human55's arms, on other ground than a stair, is solved by
+    :func:`solve_arms_held_first`.
     """
     g = pred.config.ground
+    if hold_arms and g.kind != "stairs" and set(ARMS_HELD) <= set(pred.skeleton.dof_names):
+        return solve_arms_held_first(pred, guess, out, log)
     if g.kind == "stairs" and g.rise > STAIR_FIRST_RISE:
         low = pred.config.model_copy(update={"ground": g.model_copy(
             update={"rise": STAIR_FIRST_RISE})})
