@@ -765,11 +765,11 @@ def arms_held_config(cfg: WalkConfig, both_sides: bool = False) -> WalkConfig:
     """The config with the arms held by :data:`ARMS_HELD` (the config's own ranges of those
     DOF kept); ``both_sides``: named for the right arm too (a stride's ranges have no
     twins)."""
-    held = dict(ARMS_HELD)
+    ranges = dict(ARMS_HELD)
     if both_sides:
-        held |= {k.replace("left_", "right_", 1): v for k, v in ARMS_HELD.items()}
+        ranges |= {k.replace("left_", "right_", 1): v for k, v in ARMS_HELD.items()}
     data = cfg.model_dump()
-    data["joint_ranges"] = {**{k: list(v) for k, v in held.items()}, **data["joint_ranges"]}
+    data["joint_ranges"] = {**{k: list(v) for k, v in ranges.items()}, **data["joint_ranges"]}
     held = WalkConfig.model_validate(data)
     held._source = config_path(cfg)
     return held
