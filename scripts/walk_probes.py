@@ -49,6 +49,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # spring, the arms priced
     python scripts/walk_probes.py arm-actuators [--out DIR]    # 55 DOF, the arms below the
                                                                # girdle priced x100-x3000
+    python scripts/walk_probes.py power-weights [--out DIR]    # 55 DOF, the power cost's
+                                                               # weight 0-3
 
 - ``ankle-bound``: ``configs/walk_sagittal.yaml`` with the ankle's upper bound moved from +20
   to +35 deg (its holdable range widened after it is computed), once with the shipped
@@ -132,6 +134,9 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
   below the girdle (shoulder, elbow, wrist) weighted ``ARM_ACTUATOR_WEIGHTS`` and the
   clavicles' 1 (``girdle_priced(1, w)``), without the arms' trunk clearance: the dose of the
   shipped arm weight (1000), and where the free arms go.
+- ``power-weights``: ``configs/walk.yaml`` from the library with ``measure.power_weight`` at
+  ``POWER_WEIGHTS`` instead of 0.3: what the one weight chosen on the 55-DOF features does
+  to the walk with the arms priced (the step's width, the pelvis's roll and turn).
 - ``hip-rotation-spring``: the same with ``HIP_ROTATION_SPRINGS`` N m/rad on both hips'
   rotation (hip rotators that resist being stretched from neutral; no published value):
   does the pelvis then turn less?
@@ -634,6 +639,15 @@ def arm_actuators(out: Path) -> dict[str, object]:
             for w in ARM_ACTUATOR_WEIGHTS}
 
 
+#: power-weights: the power cost's weights (the shipped 0.3 aside)
+POWER_WEIGHTS = (0.0, 0.1, 1.0, 3.0)
+
+
+def power_weights(out: Path) -> dict[str, object]:
+    return {f"power weight {w:g}": predict(WALK, out / f"w{w:g}", {"measure.power_weight": w})
+            for w in POWER_WEIGHTS}
+
+
 def hip_rotation_spring(out: Path) -> dict[str, object]:
     return with_springs(out, "_hip_rotation", HIP_ROTATION_SPRINGS,
                         "hip rotation spring {:g} N m/rad")
@@ -799,7 +813,7 @@ SOLVE_PROBES = {"ankle-bound": ankle_bound, "hip-rotation": hip_rotation,
                 "girdle-spring": girdle_spring, "hip-rotation-spring": hip_rotation_spring,
                 "spine-rotation-spring": spine_rotation_spring,
                 "work-cost": work_cost, "carried-arms": carried_arms,
-                "arm-actuators": arm_actuators}
+                "arm-actuators": arm_actuators, "power-weights": power_weights}
 #: probes that read walk folders instead: how many, and the probe
 FOLDER_PROBES = {"free-moment": (1, free_moment), "yaw-momentum": (1, yaw_momentum),
                  "effort-split": (2, effort_split), "power-from": (1, power_from),
