@@ -129,19 +129,27 @@ class _Held(Exception):
     pass
 
 
-def test_a_cold_walk_holds_its_arms_first(tmp_path: Path,
-                                          monkeypatch: pytest.MonkeyPatch) -> None:
-    """--cold on human55: the arms start at rest (the sagittal stage has none), so the walk
-    is solved with them held first."""
+@pytest.mark.parametrize(("cold", "speed"), [(True, 1.3), (False, 0.9)])
+def test_a_walk_not_started_from_its_own_gait_holds_its_arms_first(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, cold: bool, speed: float) -> None:
+    """human55 from the sagittal stage (--cold: the arms at rest; a task the library does
+    not match: the entry's arms lent) is solved with the arms held first."""
+    from predyn.tasks.walk import library as gait_library
+
+    reached: list[str] = []
+
     def held(pred, guess, out, log):  # noqa: ANN001, ANN202
-        raise _Held(pred.config.name)
+        reached.append(pred.study.name)
+        raise _Held
 
     monkeypatch.setattr(walk, "solve_arms_held_first", held)
-    data = human55_walk_data(4)
-    data["solver"] = {**data["solver"], "progress_every": 0, "max_iterations": 5}
-    cfg = load_config(write_config(tmp_path, data, "w.yaml"))
+    data = human55_walk_data(4, speed=speed)
+    data["solver"] = {**data["solver"], "progress_every": 0}
+    pred = walk.build(load_config(write_config(tmp_path, data, "p.yaml")), None, log=None)
+    assert gait_library.nearest(pred) is None or cold  # 0.9 m/s: no entry matches
     with pytest.raises(_Held):
-        walk.run(cfg, tmp_path / "cold", log=None, cold=True, plots=False)
+        walk.run(pred.config, tmp_path / "out", log=None, cold=cold, plots=False)
+    assert reached == ["55-DOF model from the sagittal stage"]  # the stage converged
 
 
 def test_arm_clearance_on_a_model_without_arms_is_an_error(tmp_path: Path) -> None:

@@ -612,7 +612,6 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
     pred = build(cfg, out, log=log)
     pred.study.name = f"{pred.skeleton.nv}-DOF model"  # names the stage in the progress
     guess = kinematic_guess(pred)
-    arms_at_rest = True  # (the guess's arms hang still unless a library gait lends its own)
     start = cfg.solver.initial_guess
     if start == "library":
         # (a stair matches only a stair entry: see predyn.tasks.walk.library)
@@ -637,13 +636,13 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
             rest = gait_library.any_gait(pred) if (cfg.solver.initial_guess == "library"
                                                    and not cold and not pred.is_stride) else None
             guess = guess_from(pred, first, rest=rest.solution if rest else None)
-            arms_at_rest = rest is None
             # (the title carries the start: see solve_from_library)
             pred.study.name = f"{pred.skeleton.nv}-DOF model from the sagittal stage"
         elif log is not None:
             print("[stage] sagittal stage did not converge; starting from the pattern",
                   file=log)
-    step = solve_from(pred, guess, out, log, hold_arms=arms_at_rest)
+    # (not a solved gait of this task: the arms start at rest, or lent by another task's)
+    step = solve_from(pred, guess, out, log, hold_arms=True)
     step, _ = postprocess(pred, step, out, t0, plots)
     return step
 
@@ -777,16 +776,19 @@ def arms_held_config(cfg: WalkConfig, both_sides: bool = False) -> WalkConfig:
 
 def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001
                           log: TextIO | None) -> Solution:
-    """The walk from a guess whose arms hang still: solved first with the arms held hanging
-    (:data:`ARMS_HELD`, declared ranges), then, warm from that, with the config's own ranges.
+    """The walk from a guess that is not a solved gait of its task (the sagittal stage's
+    motion, the arms at rest or lent by another task's gait): solved first with the arms
+    held hanging (:data:`ARMS_HELD`, declared ranges), then, warm from that, with the
+    config's own ranges.
 
-    From arms at rest the 55-DOF iterates fling the arms and end in a poor optimum (under
-    the shipped measure, which prices the arms' torques ×1000); measured on
-    ``configs/walk.yaml --cold``, 446 iterations to objective 1.216 s with the arms abducted
-    to 86° and the feet 0.75 m apart; held, then released, 146 + 36 iterations to 0.2069 s,
-    1.3 % above the library's optimum (docs/walking.md, Initial guess). Nothing of the hold
-    stays in the problem. A held solve that does not converge is not a start: the walk is
-    then solved from the guess directly.
+    From such a start the 55-DOF iterates fling the arms and end in a poor optimum (under
+    the shipped measure, which prices the arms' torques ×1000). Measured (docs/walking.md,
+    Initial guess): ``configs/walk.yaml --cold``, arms at rest, 446 iterations to objective
+    1.216 s with the arms abducted to 86° and the feet 0.75 m apart; held, then released,
+    146 + 36 iterations to 0.2069 s, 1.3 % above the library's optimum. At 0.9 m/s (no
+    library match; the entry's arms lent) 271 iterations, 281 s, to 0.566 s; held, 66 + 38,
+    84 s, to 0.166 s. Nothing of the hold stays in the problem. A held solve that does not
+    converge is not a start: the walk is then solved from the guess directly.
     """
     held = build(arms_held_config(pred.config, both_sides=pred.is_stride), out, log=log)
     held.study.name = f"{pred.study.name or 'walk'}, the arms held"
@@ -810,8 +812,8 @@ def solve_from(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001 - 
     Measured on the sagittal model: the 0.17 m stair from the level gait pattern ends
     locally infeasible (676 iterations), while a 0.03 m stair solves from it and the 0.17 m
     stair from that (130 + 153 iterations). The first stage is the same walk on a stair of
-    :data:`STAIR_FIRST_RISE`. ``hold_arms`` (the guess's arms hang still): a model with
-    human55's arms, on other ground than a stair, is solved by
+    :data:`STAIR_FIRST_RISE`. ``hold_arms`` (the guess is not a solved gait of this task): a
+    model with human55's arms, on other ground than a stair, is solved by
     :func:`solve_arms_held_first`.
     """
     g = pred.config.ground
