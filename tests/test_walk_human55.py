@@ -125,6 +125,25 @@ def test_the_arms_held_config_declares_hanging_arms_and_keeps_the_config_s_range
     assert pred.problem.bounds.q_upper[j] == free.problem.bounds.q_upper[j]
 
 
+def test_a_stride_s_stages_are_strides(tmp_path: Path) -> None:
+    """The sagittal stage and the arms-held solve of a stride are strides (its own config
+    kind, its torque capacities of DOF the sagittal model has); both arms held."""
+    from predyn.tasks.stride.schema import StrideConfig
+
+    data = config_data(WALK55_CONFIG.parent / "stride_weak_ankle.yaml")
+    data["model"] = str(HUMAN55)
+    data["transcription"] = {"nodes": 8}
+    data["torque_capacity"] = {**data["torque_capacity"], "left_elbow_flexion": 0.5}
+    cfg = load_config(write_config(tmp_path, data, "s.yaml"))
+    pred = walk.build(cfg, tmp_path / "o", log=None)
+    stage = walk.sagittal_stage_config(cfg, pred)
+    assert isinstance(stage, StrideConfig)
+    assert stage.torque_capacity == {"right_ankle_flexion": 0.4}  # no elbow there
+    held = walk.arms_held_config(cfg, both_sides=pred.is_stride)
+    assert isinstance(held, StrideConfig) and held.torque_capacity == cfg.torque_capacity
+    assert {"left_shoulder_flexion", "right_shoulder_flexion"} <= set(held.joint_ranges)
+
+
 class _Held(Exception):
     pass
 

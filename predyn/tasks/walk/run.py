@@ -506,6 +506,10 @@ def sagittal_stage_config(cfg: WalkConfig, pred: WalkPrediction,
     if data["joint_ranges"]:  # keep the ranges of DOF the sagittal model has
         sagittal = _sagittal_dofs(cfg)
         data["joint_ranges"] = {k: v for k, v in data["joint_ranges"].items() if k in sagittal}
+    if data.get("torque_capacity"):  # (a stride's) the same for its weakened DOF
+        sagittal = _sagittal_dofs(cfg)
+        data["torque_capacity"] = {k: v for k, v in data["torque_capacity"].items()
+                                   if k in sagittal}
     weights = (data["measure"] or {}).get("joint_weights") if isinstance(
         data["measure"], dict) else None
     if weights:  # the weights of DOF the sagittal model has; the rest do not apply there
@@ -517,7 +521,7 @@ def sagittal_stage_config(cfg: WalkConfig, pred: WalkPrediction,
                   "(no such DOF)", file=log)
     data["solver"]["initial_guess"] = "pattern"
     data["name"] = f"{cfg.name or 'walk'} (sagittal stage)"
-    stage = WalkConfig.model_validate(data)
+    stage = type(cfg).model_validate(data)  # (a stride's stage is a stride)
     stage._source = config_path(cfg)
     return stage
 
@@ -769,7 +773,7 @@ def arms_held_config(cfg: WalkConfig, both_sides: bool = False) -> WalkConfig:
         ranges |= {k.replace("left_", "right_", 1): v for k, v in ARMS_HELD.items()}
     data = cfg.model_dump()
     data["joint_ranges"] = {**{k: list(v) for k, v in ranges.items()}, **data["joint_ranges"]}
-    held = WalkConfig.model_validate(data)
+    held = type(cfg).model_validate(data)
     held._source = config_path(cfg)
     return held
 
