@@ -45,6 +45,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # as metabolic-like work
     python scripts/walk_probes.py yaw-chain DIR                # pelvis, thorax and head
                                                                # yaw of a walk
+    python scripts/walk_probes.py arm-clearance DIR            # where a walk's elbows and
+                                                               # wrists enter the trunk
     python scripts/walk_probes.py carried-arms [--out DIR]     # 55 DOF, the girdle on a
                                                                # spring, the arms priced
     python scripts/walk_probes.py arm-actuators [--out DIR]    # 55 DOF, the arms below the
@@ -137,6 +139,9 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
 - ``power-weights``: ``configs/walk.yaml`` from the library with ``measure.power_weight`` at
   ``POWER_WEIGHTS`` instead of 0.3: what the one weight chosen on the 55-DOF features does
   to the walk with the arms priced (the step's width, the pelvis's roll and turn).
+- ``arm-clearance``: per elbow and wrist of a walk folder's gait cycle, its least clearance
+  from the trunk (the rows of ``arm_clearance_min``: 1 on the drawn trunk's surface, 0 on
+  its axis), the share of the cycle it is inside, and where it is then in the pelvis frame.
 - ``hip-rotation-spring``: the same with ``HIP_ROTATION_SPRINGS`` N m/rad on both hips'
   rotation (hip rotators that resist being stretched from neutral; no published value):
   does the pelvis then turn less?
@@ -519,6 +524,42 @@ def yaw_momentum(folder: Path) -> dict[str, object]:
     return out
 
 
+#: arm-clearance: samples of the gait cycle
+CLEARANCE_SAMPLES = 201
+
+
+def trunk_intrusions(pred: walk.WalkPrediction, cycle: Solution,
+                     samples: int = CLEARANCE_SAMPLES) -> dict[str, dict[str, object]]:
+    """Per limb point of ``pred``'s arm check, over ``cycle`` (the gait cycle): its least
+    clearance row value, the share of the cycle below 1 (inside the trunk) and, at its
+    least, the time (s) and the point's position in the pelvis frame (m: x forward, y left,
+    z up)."""
+    import pinocchio as pin
+
+    t = np.linspace(0.0, cycle.final_time, samples)
+    q = cycle.sample(t)["q"]
+    values = np.asarray(pred.arm_check.values(q))
+    model = pred.skeleton.model
+    data = model.createData()
+    rows = {}
+    for point, v in zip(pred.arm_check.points, values, strict=True):
+        k = int(np.argmin(v))
+        pin.framesForwardKinematics(model, data, q[:, k])
+        pelvis = data.oMf[model.getFrameId("pelvis")]
+        at = pelvis.actInv(data.oMf[model.getFrameId(point)]).translation
+        rows[point] = {"least": float(v[k]), "share_inside": float(np.mean(v < 1.0)),
+                       "least_at_s": float(t[k]),
+                       "pelvis_frame_m": [round(float(x), 4) for x in at]}
+    return rows
+
+
+def arm_clearance(folder: Path) -> dict[str, object]:
+    pred = walk_of(folder)
+    if pred.arm_check is None:
+        raise SystemExit(f"{folder}: the walk's model has no arms to check (human55's)")
+    return trunk_intrusions(pred, Solution.load(folder / "cycle"))
+
+
 def yaw_chain(folder: Path) -> dict[str, object]:
     """Yaw along human55's axial chain over a walk's step (deg): the pelvis's, the spine's
     four rotations summed, the thorax's (pelvis + spine), the neck's and head's, and the
@@ -818,7 +859,8 @@ SOLVE_PROBES = {"ankle-bound": ankle_bound, "hip-rotation": hip_rotation,
 FOLDER_PROBES = {"free-moment": (1, free_moment), "yaw-momentum": (1, yaw_momentum),
                  "effort-split": (2, effort_split), "power-from": (1, power_from),
                  "arms-down-from": (1, arms_down_from), "at-bounds": (1, at_bounds),
-                 "girdle-load": (1, girdle_load), "yaw-chain": (1, yaw_chain)}
+                 "girdle-load": (1, girdle_load), "yaw-chain": (1, yaw_chain),
+                 "arm-clearance": (1, arm_clearance)}
 #: folder probes that solve from their folder, writing under --out too
 SOLVE_FROM_FOLDER = ("power-from", "arms-down-from")
 
@@ -828,7 +870,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("probe", choices=(*SOLVE_PROBES, *FOLDER_PROBES))
     ap.add_argument("folders", nargs="*", type=Path,
                     help="walk result folders: one for free-moment, yaw-momentum, yaw-chain, "
-                         "at-bounds, girdle-load, power-from and arms-down-from (the start), "
+                         "at-bounds, girdle-load, arm-clearance, power-from and arms-down-from "
+                         "(the start), "
                          "two for effort-split")
     ap.add_argument("--out", type=Path, default=Path("out/walk_probes"))
     args = ap.parse_args(argv)

@@ -101,3 +101,32 @@ def test_springs_go_on_the_named_dof_only(tmp_path: Path, monkeypatch) -> None:
     assert {d for d, k in seen["k20"].items() if k == 20.0} == {"left_hip_rotation",
                                                                   "right_hip_rotation"}
     assert all(p.stiffness != 75.0 for p in passive_task.human55_passive_joints(dofs))
+
+
+def test_trunk_intrusions_find_an_arm_swung_into_the_trunk(tmp_path: Path,
+                                                           monkeypatch) -> None:
+    """arm-clearance: the synthetic walk's arms, held out 6-10 deg, stay outside the trunk;
+    adducted 25 deg with the elbows straight, the wrists are inside it all the cycle, near
+    the pelvis's midline."""
+    from predyn.config import load_config
+    from predyn.tasks.walk import run as walk
+    from tests import validation_synthetic as syn
+    from tests.conftest import human55_walk_data
+
+    probes = _walk_probes()
+    pred = walk.build(load_config(write_config(tmp_path, human55_walk_data(4), "w.yaml")),
+                      None, log=None)
+    out = probes.trunk_intrusions(pred, Solution.load(
+        syn.write_synthetic_walk(tmp_path / "out") / "cycle"))
+    assert set(out) == {"left_forearm", "left_hand", "right_forearm", "right_hand"}
+    for point, row in out.items():
+        assert row["least"] >= 1.0 and row["share_inside"] == 0.0, point
+        assert row["pelvis_frame_m"][1] * (1 if point.startswith("left") else -1) > 0.1
+    monkeypatch.setattr(syn, "shoulder_abduction", lambda p: -25.0 + 0.0 * p)
+    monkeypatch.setattr(syn, "elbow", lambda p: 0.0 * p)
+    inside = probes.trunk_intrusions(pred, Solution.load(
+        syn.write_synthetic_walk(tmp_path / "in") / "cycle"))
+    for side in ("left", "right"):
+        row = inside[f"{side}_hand"]
+        assert row["least"] < 0.5 and row["share_inside"] == 1.0
+        assert abs(row["pelvis_frame_m"][1]) < 0.06

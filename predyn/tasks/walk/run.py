@@ -503,27 +503,33 @@ def sagittal_stage_config(cfg: WalkConfig, pred: WalkPrediction,
     data["contact"]["forefoot_points"] = keep
     data["arm_clearance"] = False  # (the sagittal model has no arms)
     data["loads"] = [ld for ld in data["loads"] if ld["segment"] in ("pelvis", "torso")]
-    if data["joint_ranges"]:  # keep the ranges of DOF the sagittal model has
-        sagittal = _sagittal_dofs(cfg)
-        data["joint_ranges"] = {k: v for k, v in data["joint_ranges"].items() if k in sagittal}
-    if data.get("torque_capacity"):  # (a stride's) the same for its weakened DOF
-        sagittal = _sagittal_dofs(cfg)
-        data["torque_capacity"] = {k: v for k, v in data["torque_capacity"].items()
-                                   if k in sagittal}
+    sagittal = _sagittal_dofs(cfg)
+
+    def of_sagittal(per_dof: dict) -> dict:  # the entries of DOF the sagittal model has
+        return {k: v for k, v in per_dof.items() if k in sagittal}
+
+    data["joint_ranges"] = of_sagittal(data["joint_ranges"])
+    if "torque_capacity" in data:  # (a stride's)
+        data["torque_capacity"] = of_sagittal(data["torque_capacity"])
     weights = (data["measure"] or {}).get("joint_weights") if isinstance(
         data["measure"], dict) else None
-    if weights:  # the weights of DOF the sagittal model has; the rest do not apply there
-        sagittal = _sagittal_dofs(cfg)
-        data["measure"]["joint_weights"] = {k: v for k, v in weights.items() if k in sagittal}
+    if weights:  # the rest do not apply there
+        data["measure"]["joint_weights"] = of_sagittal(weights)
         dropped = sorted(set(weights) - sagittal)
         if dropped and log is not None:
             print(f"[stage] sagittal model: joint weights of {', '.join(dropped)} do not apply "
                   "(no such DOF)", file=log)
     data["solver"]["initial_guess"] = "pattern"
     data["name"] = f"{cfg.name or 'walk'} (sagittal stage)"
-    stage = type(cfg).model_validate(data)  # (a stride's stage is a stride)
-    stage._source = config_path(cfg)
-    return stage
+    return derived_config(cfg, data)
+
+
+def derived_config(cfg: WalkConfig, data: dict) -> WalkConfig:
+    """``data`` (``cfg.model_dump()`` changed) as a config of ``cfg``'s kind (a stride's is
+    a stride), its paths relative to ``cfg``'s file."""
+    derived = type(cfg).model_validate(data)
+    derived._source = config_path(cfg)
+    return derived
 
 
 # -- post-processing ------------------------------------------------------------------------
@@ -645,8 +651,7 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
         elif log is not None:
             print("[stage] sagittal stage did not converge; starting from the pattern",
                   file=log)
-    # (not a solved gait of this task: the arms start at rest, or lent by another task's)
-    step = solve_from(pred, guess, out, log, hold_arms=True)
+    step = solve_from(pred, guess, out, log)
     step, _ = postprocess(pred, step, out, t0, plots)
     return step
 
@@ -758,8 +763,9 @@ def solve_warm_from(cfg: WalkConfig, start: Solution, out: Path | None, log: Tex
 STAIR_FIRST_RISE = 0.03
 
 
-#: Declared arm ranges (deg; each for both sides) of the first solve of a walk whose arms
-#: start at rest: held hanging, then released (:func:`solve_arms_held_first`).
+#: Declared arm ranges (deg; each for its twin too) of the first solve of a walk that does
+#: not start from its own solved gait: held hanging, then released
+#: (:func:`solve_arms_held_first`).
 ARMS_HELD = {"left_shoulder_abduction": (-10.0, 30.0), "left_elbow_flexion": (0.0, 60.0),
              "left_shoulder_flexion": (-30.0, 30.0)}
 
@@ -773,9 +779,7 @@ def arms_held_config(cfg: WalkConfig, both_sides: bool = False) -> WalkConfig:
         ranges |= {k.replace("left_", "right_", 1): v for k, v in ARMS_HELD.items()}
     data = cfg.model_dump()
     data["joint_ranges"] = {**{k: list(v) for k, v in ranges.items()}, **data["joint_ranges"]}
-    held = type(cfg).model_validate(data)
-    held._source = config_path(cfg)
-    return held
+    return derived_config(cfg, data)
 
 
 def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001
@@ -810,18 +814,18 @@ def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa
 
 
 def solve_from(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001 - GuessProvider
-               log: TextIO | None, hold_arms: bool = False) -> Solution:
-    """Solve the walk from a level-ground guess; a stair by continuation in its rise.
+               log: TextIO | None) -> Solution:
+    """Solve the walk from a level-ground guess that is not a solved gait of the task (the
+    pattern or a sagittal stage's motion); a stair by continuation in its rise.
 
     Measured on the sagittal model: the 0.17 m stair from the level gait pattern ends
     locally infeasible (676 iterations), while a 0.03 m stair solves from it and the 0.17 m
     stair from that (130 + 153 iterations). The first stage is the same walk on a stair of
-    :data:`STAIR_FIRST_RISE`. ``hold_arms`` (the guess is not a solved gait of this task): a
-    model with human55's arms, on other ground than a stair, is solved by
-    :func:`solve_arms_held_first`.
+    :data:`STAIR_FIRST_RISE`. A model with human55's arms, on other ground than a stair, is
+    solved by :func:`solve_arms_held_first`.
     """
     g = pred.config.ground
-    if hold_arms and g.kind != "stairs" and set(ARMS_HELD) <= set(pred.skeleton.dof_names):
+    if g.kind != "stairs" and set(ARMS_HELD) <= set(pred.skeleton.dof_names):
         return solve_arms_held_first(pred, guess, out, log)
     if g.kind == "stairs" and g.rise > STAIR_FIRST_RISE:
         low = pred.config.model_copy(update={"ground": g.model_copy(
