@@ -333,6 +333,14 @@ def test_mesh_refinement_solves_the_fine_mesh_s_own_nlp(tmp_path: Path) -> None:
     assert not list((tmp_path / "refined" / walk.COARSE_DIR).glob("*.png"))
     assert refined.objective == pytest.approx(direct.objective, rel=1e-3)
     assert refined.iterations < direct.iterations
+    # the report counts both solves, the coarse one on record in the summary
+    assert "earlier_solves" not in direct.summary
+    [record] = refined.summary["earlier_solves"]
+    assert record["stage"] == "8 intervals" and record["iterations"] == coarse.iterations
+    line = walk.report(refined)
+    total = coarse.iterations + refined.iterations
+    assert (f"{total} iterations in 2 solves (8 intervals {coarse.iterations}, the last "
+            f"{refined.iterations})") in line
 
 
 def test_every_free_unknown_enters_the_nlp(tmp_path: Path) -> None:

@@ -46,3 +46,26 @@ def test_the_report_says_when_an_arm_is_inside_the_trunk() -> None:
     assert arm_warning(None) == "" and arm_warning(1.0) == "" and arm_warning(0.97) == ""
     said = arm_warning(0.018)
     assert "through the trunk" in said and "0.02 < 1" in said and "arm_clearance: true" in said
+
+
+def test_the_report_counts_the_iterations_of_every_solve_of_a_run() -> None:
+    """A cold walk runs the sagittal stage, the held arms and the walk: the report's count
+    is their sum, each stage named, a stage that did not converge said so."""
+    from types import SimpleNamespace
+
+    from predyn.tasks.walk.run import report, with_earlier
+
+    def solve(iterations: int, converged: bool = True) -> SimpleNamespace:
+        return SimpleNamespace(converged=converged, status="Solve_Succeeded",
+                               iterations=iterations, solve_time_s=iterations / 10.0,
+                               objective=1.0, summary={})
+
+    alone = solve(36)
+    assert "; 36 iterations, 3.6 s solve," in report(alone)
+    stage, held, last = solve(34), solve(146, converged=False), solve(36)
+    held = with_earlier(held, stage, "sagittal stage")  # the order of run and solve_from
+    last = with_earlier(last, held, "the arms held")
+    assert [e["stage"] for e in last.summary["earlier_solves"]] == [
+        "sagittal stage", "the arms held (not converged)"]
+    assert ("216 iterations in 3 solves (sagittal stage 34, the arms held (not converged) "
+            "146, the last 36), 21.6 s solve,") in report(last)

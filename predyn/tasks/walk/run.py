@@ -652,8 +652,25 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
             print("[stage] sagittal stage did not converge; starting from the pattern",
                   file=log)
     step = solve_from(pred, guess, out, log)
+    if start == "sagittal":
+        step = with_earlier(step, first, "sagittal stage")
     step, _ = postprocess(pred, step, out, t0, plots)
     return step
+
+
+def with_earlier(solution: Solution, earlier: Solution, stage: str) -> Solution:
+    """``solution`` with ``earlier``, the solve it was started from, on record as ``stage``
+    (``summary["earlier_solves"]``, in the order they ran: ``earlier``'s own first), so that
+    a run's report counts every solve's iterations, not the last one's alone."""
+    if not earlier.converged:
+        stage = f"{stage} (not converged)"
+    record = {"stage": stage, "status": earlier.status, "iterations": int(earlier.iterations),
+              "solve_time_s": float(earlier.solve_time_s),
+              "objective": float(earlier.objective)}
+    solution.summary["earlier_solves"] = (list(earlier.summary.get("earlier_solves", []))
+                                          + [record]
+                                          + list(solution.summary.get("earlier_solves", [])))
+    return solution
 
 
 def solve_from_library(pred: WalkPrediction, gait: gait_library.LibraryGait,
@@ -739,16 +756,18 @@ def refine(cfg: WalkConfig, coarse: Solution, out: Path, log: TextIO | None,
               f"{cfg.transcription.nodes}, warm from that solution", file=log)
     step, _ = solve_warm_from(cfg, coarse, out, log, t0,
                               label=f"refined from {coarse.summary.get('nodes')} intervals",
-                              plots=plots)
+                              plots=plots,
+                              earlier=(coarse, f"{coarse.summary.get('nodes')} intervals"))
     return step
 
 
 def solve_warm_from(cfg: WalkConfig, start: Solution, out: Path | None, log: TextIO | None,
-                    t0: float, label: str | None = None,
-                    plots: bool = True) -> tuple[Solution, Solution]:
+                    t0: float, label: str | None = None, plots: bool = True,
+                    earlier: tuple[Solution, str] | None = None) -> tuple[Solution, Solution]:
     """The config solved warm from ``start`` (stretched to the step time), its NLP scaled
     from the kinematic pattern as a cold solve from the pattern is; (step, cycle).
-    ``label``: the summary's ``start``; ``plots``: as :func:`postprocess`'s."""
+    ``label``: the summary's ``start``; ``plots``: as :func:`postprocess`'s; ``earlier``:
+    (the solve ``start`` came from, its stage name), for :func:`with_earlier`."""
     pred = build(cfg, out, log=log)
     pred.study.name = f"{pred.skeleton.nv}-DOF model, {cfg.transcription.nodes} intervals"
     pred.study = with_scales_of(pred.study, ground_start(pred, kinematic_guess(pred)))
@@ -756,6 +775,8 @@ def solve_warm_from(cfg: WalkConfig, start: Solution, out: Path | None, log: Tex
                             warm_start=True, keep_failed=out)
     if label is not None:
         step.summary["start"] = label
+    if earlier is not None:
+        step = with_earlier(step, *earlier)
     return postprocess(pred, step, out, t0, plots)
 
 
@@ -808,9 +829,10 @@ def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa
         if log is not None:
             print("[stage] the held solve did not converge; solving with the arms free",
                   file=log)
-        return pred.study.solve(ground_start(pred, guess), keep_failed=out)
-    return pred.study.solve(ground_start(pred, first.resampled_guess(pred.horizon_time)),
-                            warm_start=True, keep_failed=out)
+        return with_earlier(pred.study.solve(ground_start(pred, guess), keep_failed=out),
+                            first, "the arms held")
+    return with_earlier(pred.study.solve(ground_start(pred, first.resampled_guess(
+        pred.horizon_time)), warm_start=True, keep_failed=out), first, "the arms held")
 
 
 def solve_from(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001 - GuessProvider
@@ -835,12 +857,15 @@ def solve_from(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001 - 
         if log is not None:
             print(f"[stage] a {STAIR_FIRST_RISE:g} m stair first, then {g.rise:g} m", file=log)
         first = low_pred.study.solve(ground_start(low_pred, guess))
+        low = f"a {STAIR_FIRST_RISE:g} m stair"
         if first.converged:
-            return pred.study.solve(ground_start(pred, first.resampled_guess(
-                pred.horizon_time)), keep_failed=out, warm_start=True)
+            return with_earlier(pred.study.solve(ground_start(pred, first.resampled_guess(
+                pred.horizon_time)), keep_failed=out, warm_start=True), first, low)
         if log is not None:
             print("[stage] the low stair did not converge; solving the stair directly",
                   file=log)
+        return with_earlier(pred.study.solve(ground_start(pred, guess), keep_failed=out),
+                            first, low)
     return pred.study.solve(ground_start(pred, guess), keep_failed=out)
 
 
@@ -878,8 +903,16 @@ def report(solution: Solution) -> str:
     """One line for the terminal."""
     s = solution.summary
     grf = s.get("vertical_grf_bw", {})
+    earlier = s.get("earlier_solves", [])
+    iterations = f"{solution.iterations} iterations, {solution.solve_time_s:.1f} s solve"
+    if earlier:
+        total = sum(e["iterations"] for e in earlier) + solution.iterations
+        solve = sum(e["solve_time_s"] for e in earlier) + solution.solve_time_s
+        stages = ", ".join(f"{e['stage']} {e['iterations']}" for e in earlier)
+        iterations = (f"{total} iterations in {len(earlier) + 1} solves ({stages}, the last "
+                      f"{solution.iterations}), {solve:.1f} s solve")
     return (("converged" if solution.converged else "NOT converged") + f" ({solution.status}); "
-            f"{solution.iterations} iterations, {solution.solve_time_s:.1f} s solve, "
+            f"{iterations}, "
             f"{s.get('wall_time_s', float('nan')):.1f} s wall; {s.get('dof')} DOF, "
             f"{s.get('nodes')} intervals; {s.get('speed_m_s', 0):.2f} m/s, step "
             f"{s.get('step_length_m', 0):.2f} m in {s.get('step_time_s', 0):.3f} s "
