@@ -24,10 +24,12 @@ contact:
 # once: human55 bends at four levels in series where one lumbar actuator of 300 N m carries
 # the moment in the sources, so each level's effort is weighted tau_max^2 / (4 * 300^2)
 # (flexion 250, bending 200, rotation 100 N m; docs/walking.md, Results). The arms below
-# the girdle are priced as torque actuators, as PredSim prices its arm actuators against
-# its muscles (excitation weight 1e6 over 8 actuators against activation weight 2000 over
-# 92 muscles: ~10^3 per DOF): weight 1000 on shoulder, elbow and wrist. Without it the
-# arms are a cheap counterweight and are held behind the back (docs/walking.md, Results).
+# the girdle are torque actuators priced per N m as PredSim prices its 150 N m arm
+# actuators against its muscles (excitation weight 1e6 over 8 actuators against activation
+# weight 2000 over 92 muscles of ~6 per leg DOF): weight 959 (tau_max / 150 N m)^2, so
+# shoulder flexion and abduction 425.9, rotation 153.3, elbow 345.0, pronation 9.6, wrist
+# 26.6 and 17.0. Unpriced, the arms are a cheap counterweight held behind the back; priced
+# 1000 each, the feet 0.21 m apart take their part (docs/walking.md, Physiology, Results).
 measure:
   kind: effort
   passive_weight: 3.0
@@ -37,10 +39,10 @@ measure:
                   l3l4_flexion: 0.1736, l3l4_bending: 0.1111, l3l4_rotation: 0.0278,
                   t12l1_flexion: 0.1736, t12l1_bending: 0.1111, t12l1_rotation: 0.0278,
                   t6t7_flexion: 0.1736, t6t7_bending: 0.1111, t6t7_rotation: 0.0278,
-                  left_shoulder_flexion: 1000, left_shoulder_abduction: 1000,
-                  left_shoulder_rotation: 1000, left_elbow_flexion: 1000,
-                  left_elbow_pronation: 1000, left_wrist_flexion: 1000,
-                  left_wrist_deviation: 1000}
+                  left_shoulder_flexion: 425.9, left_shoulder_abduction: 425.9,
+                  left_shoulder_rotation: 153.3, left_elbow_flexion: 345.0,
+                  left_elbow_pronation: 9.6, left_wrist_flexion: 26.6,
+                  left_wrist_deviation: 17.0}
 # Physiology (docs/walking.md, "Physiology"): passive joint moments in the equations of
 # motion (Riener & Edrich legs, Anderson & Pandy limit torques, PredSim damping), first-order
 # torque actuators whose excitations the effort counts (t_a = 35 ms), and legs that cannot

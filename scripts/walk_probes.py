@@ -53,6 +53,11 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # girdle priced x100-x3000
     python scripts/walk_probes.py power-weights [--out DIR]    # 55 DOF, the power cost's
                                                                # weight 0-3
+    python scripts/walk_probes.py ground-yaw DIR               # the ground's moment about
+                                                               # the vertical through the CoM
+    python scripts/walk_probes.py arm-prices [--out DIR]       # 55 DOF, the arms priced
+                                                               # 1000 per DOF, or per N m
+                                                               # on PredSim's four DOF only
 
 - ``ankle-bound``: ``configs/walk_sagittal.yaml`` with the ankle's upper bound moved from +20
   to +35 deg (its holdable range widened after it is computed), once with the shipped
@@ -139,6 +144,17 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
 - ``power-weights``: ``configs/walk.yaml`` from the library with ``measure.power_weight`` at
   ``POWER_WEIGHTS`` instead of 0.3: what the one weight chosen on the 55-DOF features does
   to the walk with the arms priced (the step's width, the pelvis's roll and turn).
+- ``ground-yaw``: the contact forces' moment about the vertical through the whole body's
+  centre of mass over a walk folder's step, M_z = sum_p (-dy_p f_x,p + dx_p f_y,p) with
+  (dx_p, dy_p) the contact point's offset from the CoM (N m): the part of the fore-aft forces
+  on their lateral levers, which grows with the step's width, the part of the lateral
+  forces, and both integrated over the step (N m s; the change they make in the body's yaw
+  momentum). The free moment of each foot is in it.
+- ``arm-prices``: ``configs/walk.yaml`` from the library with the arms below the girdle
+  priced as before this version, weight 1000 on each of the seven DOF whatever its
+  strength, and with the shipped per-N m price on the four DOF PredSim actuates (the
+  shoulder's three, the elbow's flexion) but 1000 on the forearm and the wrist, which
+  PredSim welds: which part of the shipped price moves the walk.
 - ``arm-clearance``: per elbow and wrist of a walk folder's gait cycle, its least clearance
   from the trunk (the rows of ``arm_clearance_min``: 1 on the drawn trunk's surface, 0 on
   its axis), the share of the cycle it is inside, and where it is then in the pelvis frame.
@@ -485,6 +501,40 @@ def free_moment(folder: Path) -> dict[str, object]:
     return out
 
 
+def yaw_moment_parts(points: np.ndarray, forces: np.ndarray,
+                     com: np.ndarray) -> dict[str, np.ndarray]:
+    """The contact forces' moment about the vertical through ``com`` (N m, per instant):
+    ``points`` and ``forces`` (3, time, point) in the world frame (m, N), ``com`` (3, time);
+    the fore-aft forces' part -dy f_x, the lateral forces' part dx f_y, and both."""
+    r = points - com[:, :, None]
+    parts = {"fore-aft forces": (-r[1] * forces[0]).sum(axis=1),
+             "lateral forces": (r[0] * forces[1]).sum(axis=1)}
+    parts["both"] = parts["fore-aft forces"] + parts["lateral forces"]
+    return parts
+
+
+def ground_yaw(folder: Path) -> dict[str, object]:
+    """Per part of the contact forces' moment about the vertical through the centre of
+    mass (see the module docstring): its extremes (N m) and its integral over the step
+    (N m s), from the fore-aft forces' lateral levers, the lateral forces' fore-aft levers,
+    and both."""
+    import pinocchio as pin
+
+    step = Solution.load(folder)
+    pred = walk_of(folder)
+    model = pin.buildModelFromUrdf(str(pred.skeleton.path))
+    data = model.createData()
+    u = step.controls[pred.contact.name]
+    x, f = pred.contact.positions_at(step.q), pred.contact.world_forces(u)
+    com = np.array([pin.centerOfMass(model, data, step.q[:, j])
+                    for j in range(step.t.size)]).T
+    parts = yaw_moment_parts(x, f, com)
+    return {k: {"min_nm": float(m.min()), "max_nm": float(m.max()),
+                "impulse_nms": float(np.trapezoid(m, step.t)),
+                "abs_impulse_nms": float(np.trapezoid(np.abs(m), step.t))}
+            for k, m in parts.items()}
+
+
 #: ``yaw-momentum``'s segment groups: human55's DOF groups (HUMAN55_DOF_GROUPS) merged
 YAW_GROUPS = {"global": "pelvis", "spine": "trunk", "neck_head": "head",
               "clavicle": "arms", "shoulder": "arms", "elbow": "arms", "wrist": "arms",
@@ -684,6 +734,25 @@ def arm_actuators(out: Path) -> dict[str, object]:
 POWER_WEIGHTS = (0.0, 0.1, 1.0, 3.0)
 
 
+#: arm-prices: the DOF of PredSim's arm actuators (arm_flex, arm_add, arm_rot, elbow_flex)
+PREDSIM_ARM_DOFS = ("left_shoulder_flexion", "left_shoulder_abduction",
+                    "left_shoulder_rotation", "left_elbow_flexion")
+
+
+def arm_prices(out: Path) -> dict[str, object]:
+    from predyn.skeleton.human55 import HUMAN55_DOF_GROUPS
+
+    shipped = read_yaml(WALK)["measure"]["joint_weights"]
+    arm = [dof for part in ("shoulder", "elbow", "wrist")
+           for dof in HUMAN55_DOF_GROUPS[f"left_{part}"]]
+    flat = {**shipped, **{dof: 1000.0 for dof in arm}}
+    welded = {**shipped, **{dof: 1000.0 for dof in arm if dof not in PREDSIM_ARM_DOFS}}
+    return {"every arm DOF x1000": predict(WALK, out / "x1000",
+                                           {"measure.joint_weights": flat}),
+            "per N m on PredSim's four, forearm and wrist x1000": predict(
+                WALK, out / "welded_x1000", {"measure.joint_weights": welded})}
+
+
 def power_weights(out: Path) -> dict[str, object]:
     return {f"power weight {w:g}": predict(WALK, out / f"w{w:g}", {"measure.power_weight": w})
             for w in POWER_WEIGHTS}
@@ -854,9 +923,11 @@ SOLVE_PROBES = {"ankle-bound": ankle_bound, "hip-rotation": hip_rotation,
                 "girdle-spring": girdle_spring, "hip-rotation-spring": hip_rotation_spring,
                 "spine-rotation-spring": spine_rotation_spring,
                 "work-cost": work_cost, "carried-arms": carried_arms,
-                "arm-actuators": arm_actuators, "power-weights": power_weights}
+                "arm-actuators": arm_actuators, "power-weights": power_weights,
+                "arm-prices": arm_prices}
 #: probes that read walk folders instead: how many, and the probe
 FOLDER_PROBES = {"free-moment": (1, free_moment), "yaw-momentum": (1, yaw_momentum),
+                 "ground-yaw": (1, ground_yaw),
                  "effort-split": (2, effort_split), "power-from": (1, power_from),
                  "arms-down-from": (1, arms_down_from), "at-bounds": (1, at_bounds),
                  "girdle-load": (1, girdle_load), "yaw-chain": (1, yaw_chain),
@@ -869,10 +940,9 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("probe", choices=(*SOLVE_PROBES, *FOLDER_PROBES))
     ap.add_argument("folders", nargs="*", type=Path,
-                    help="walk result folders: one for free-moment, yaw-momentum, yaw-chain, "
-                         "at-bounds, girdle-load, arm-clearance, power-from and arms-down-from "
-                         "(the start), "
-                         "two for effort-split")
+                    help="walk result folders: one for free-moment, yaw-momentum, "
+                         "ground-yaw, yaw-chain, at-bounds, girdle-load, arm-clearance, "
+                         "power-from and arms-down-from (the start), two for effort-split")
     ap.add_argument("--out", type=Path, default=Path("out/walk_probes"))
     args = ap.parse_args(argv)
     need, probe = FOLDER_PROBES.get(args.probe, (0, SOLVE_PROBES.get(args.probe)))

@@ -130,3 +130,49 @@ def test_trunk_intrusions_find_an_arm_swung_into_the_trunk(tmp_path: Path,
         row = inside[f"{side}_hand"]
         assert row["least"] < 0.5 and row["share_inside"] == 1.0
         assert abs(row["pelvis_frame_m"][1]) < 0.06
+
+
+def test_arm_prices_change_only_the_arms_below_the_girdle(tmp_path: Path,
+                                                          monkeypatch) -> None:
+    """arm-prices: 1000 on all seven arm DOF, or on the forearm and wrist alone (PredSim's
+    four actuated DOF keep the shipped per-N m price); every other weight is the config's."""
+    from predyn.config.loader import read_yaml
+
+    probes = _walk_probes()
+    shipped = read_yaml(probes.WALK)["measure"]["joint_weights"]
+    seen: dict[str, dict[str, float]] = {}
+
+    def fake_predict(config, out, changes):  # noqa: ANN001, ANN202
+        seen[out.name] = changes["measure.joint_weights"]
+        return {}
+
+    monkeypatch.setattr(probes, "predict", fake_predict)
+    probes.arm_prices(tmp_path)
+    changed = {name: {k for k in shipped if w[k] != shipped[k]} for name, w in seen.items()}
+    forearm_wrist = {"left_elbow_pronation", "left_wrist_flexion", "left_wrist_deviation"}
+    assert changed["x1000"] == set(probes.PREDSIM_ARM_DOFS) | forearm_wrist
+    assert changed["welded_x1000"] == forearm_wrist
+    assert all(seen["x1000"][k] == 1000.0 for k in changed["x1000"])
+    assert all(set(w) == set(shipped) for w in seen.values())
+
+
+def test_the_ground_turns_the_body_by_its_fore_aft_forces_on_the_feet_s_width() -> None:
+    """ground-yaw: feet 0.2 m apart, the trailing (left) one pushing 100 N forward, the
+    leading one braking 100 N: 2 x 0.1 m x 100 N = 20 N m clockwise (seen from above), twice
+    that with the feet twice as wide; a lateral force on a point ahead of the CoM turns it
+    the other way; vertical forces do not turn it."""
+    probes = _walk_probes()
+    com = np.array([[0.0], [0.0], [0.9]])
+
+    def moment(width: float, fy: float = 0.0) -> dict[str, float]:
+        points = np.array([[[-0.3, 0.3]], [[width / 2, -width / 2]], [[0.0, 0.0]]])
+        forces = np.array([[[100.0, -100.0]], [[0.0, fy]], [[400.0, 300.0]]])
+        return {k: float(v[0]) for k, v in probes.yaw_moment_parts(points, forces,
+                                                                     com).items()}
+
+    assert moment(0.2) == pytest.approx({"fore-aft forces": -20.0, "lateral forces": 0.0,
+                                         "both": -20.0})
+    assert moment(0.4)["fore-aft forces"] == pytest.approx(-40.0)
+    turned = moment(0.2, fy=50.0)  # 50 N to the left at 0.3 m ahead of the CoM
+    assert turned["lateral forces"] == pytest.approx(15.0)
+    assert turned["both"] == pytest.approx(-5.0)

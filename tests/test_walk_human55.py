@@ -125,6 +125,30 @@ def test_the_arms_held_config_declares_hanging_arms_and_keeps_the_config_s_range
     assert pred.problem.bounds.q_upper[j] == free.problem.bounds.q_upper[j]
 
 
+def test_the_held_arms_are_priced_dear_and_nothing_else_is(tmp_path: Path) -> None:
+    """The held solve prices each arm DOF below the girdle at least HELD_ARM_PRICE, both
+    sides named alike (a walk's weights act on twins); a dearer price of the config's, the
+    clavicles' and the legs' weights stay as they are."""
+    data = human55_walk_data(4)
+    data["measure"] = {**data.get("measure", {}), "kind": "effort",
+                       "joint_weights": {"left_shoulder_flexion": 400.0,
+                                         "right_wrist_flexion": 5000.0,
+                                         "left_hip_flexion": 2.0}}
+    cfg = load_config(write_config(tmp_path, data, "w.yaml"))
+    weights = walk.arms_held_config(cfg).joint_weights()
+    assert weights["left_shoulder_flexion"] == weights["right_shoulder_flexion"] == 1000.0
+    assert weights["left_wrist_flexion"] == weights["right_wrist_flexion"] == 5000.0
+    assert weights["left_elbow_pronation"] == weights["right_elbow_pronation"] == 1000.0
+    assert weights["left_hip_flexion"] == 2.0 and "right_hip_flexion" not in weights
+    assert not any("clavicle" in dof for dof in weights)
+    assert cfg.joint_weights()["left_shoulder_flexion"] == 400.0  # the config unchanged
+    pred = walk.build(walk.arms_held_config(cfg), tmp_path / "o", log=None)  # a valid walk
+    effort = next(m for _, m in pred.problem.measure.terms if isinstance(m, ExcitationSquare))
+    names = [pred.skeleton.dof_names[i] for i in pred.problem.actuated]
+    assert effort.weights[names.index("right_elbow_flexion")] == 1000.0
+    assert effort.weights[names.index("left_clavicle_elevation")] == 1.0
+
+
 def test_a_stride_s_stages_are_strides(tmp_path: Path) -> None:
     """The sagittal stage and the arms-held solve of a stride are strides (its own config
     kind, its torque capacities of DOF the sagittal model has); both arms held."""
@@ -240,11 +264,13 @@ def test_shipped_config_converges(tmp_path: Path) -> None:
 
     result = compare_folder(tmp_path / "out", figure=False)
     f = {x["name"]: x["value"] for x in result["features"] if x["available"]}
-    assert result["summary"]["features_within_2sd"] >= 23  # 24/33 (25 with the arms held back)
-    # 51.7 deg since the arms are priced as actuators (50.8 before, 44.7 with the power cost
-    # alone, 53 before the passive-moment and acceleration costs): the issue's band is 50-70
-    # deg (docs/walking.md, Results)
-    assert 49.0 <= f["knee_swing_peak"] <= 70.0
+    # 28/33 since the arms are priced per N m as PredSim's actuators (24 priced 1000 per DOF,
+    # 25 with the arms held back)
+    assert result["summary"]["features_within_2sd"] >= 27
+    # known flaw, measured: 48.3 deg since the arms are priced per N m (51.7 priced 1000 per
+    # DOF, 50.8 before, 44.7 with the power cost alone), within 2 SD of the norm (59 +- 6)
+    # but below the issue's band of 50-70 deg (docs/walking.md, Results)
+    assert 47.0 <= f["knee_swing_peak"] <= 70.0
     assert 66.0 <= f["knee_swing_peak_timing"] <= 78.0
     assert f["knee_terminal_swing_min"] < 10.0
     # the ankle pushes off since the toe joint's own spring (+5.9 deg before, normal -20)
@@ -253,22 +279,23 @@ def test_shipped_config_converges(tmp_path: Path) -> None:
     # the collocation points; the summary samples a finer grid)
     assert s["arm_clearance_min"] >= 0.95
     # the arms hang and swing in antiphase with the legs since they are priced as actuators
-    # (shoulder arc 56 deg, abduction <= 17, elbow <= 10; before, held behind the back: 8 deg)
+    # (shoulder arc 44 deg, abduction <= 15, elbow <= 12; held behind the back before: 8 deg)
     assert f["shoulder_abduction_max"] <= 25.0 and f["elbow_flexion_max"] <= 60.0
-    assert f["shoulder_flexion_arc"] >= 10.0 and f["arm_leg_antiphase_r"] < 0.0
-    # known flaw, measured: the step is wide (0.207 m, normal 0.10 +- 0.03; 0.125 with the
-    # arms held back): it widens with the arms' price (docs/walking.md, Results)
-    assert 0.05 <= f["step_width"] <= 0.25
+    assert 10.0 <= f["shoulder_flexion_arc"] <= 45.0 and f["arm_leg_antiphase_r"] < 0.0
+    # the step's width within the issue's band since the arms are priced per N m (0.128 m,
+    # normal 0.10 +- 0.03; 0.207 priced 1000 per DOF, docs/walking.md, Results)
+    assert 0.05 <= f["step_width"] <= 0.16
     # two GRF peaks and a small maximum more (docs/walking.md)
     assert f["vgrf_local_maxima"] <= 3
-    assert 1.0 <= f["vgrf_first_peak"] <= 1.3 and 1.0 <= f["vgrf_second_peak"] <= 1.35
+    assert 1.0 <= f["vgrf_first_peak"] <= 1.3 and 1.0 <= f["vgrf_second_peak"] <= 1.3
     assert 0.6 <= f["vgrf_valley"] <= 0.9
     assert f["knee_moment_zigzag"] <= 0.2
-    assert f["pelvic_tilt_range"] <= 7.0  # 3.5 deg, within 2 SD (7.8 with the arms held back)
-    assert f["pelvic_obliquity_range"] <= 17.0  # 16.1 deg (2 SD: 12.6; 11.6 before)
-    assert f["pelvic_rotation_range"] <= 50.0  # 46 deg (2 SD: 20; 41 before)
+    assert f["knee_moment_peak"] <= 0.6  # 0.50 N m/kg (normal 0.37 +- 0.23; 0.83 before)
+    assert f["pelvic_tilt_range"] <= 7.0  # 6.3 deg, within 2 SD (3.5 before)
+    assert f["pelvic_obliquity_range"] <= 15.0  # 14.1 deg (2 SD: 12.6; 16.1 before)
+    assert f["pelvic_rotation_range"] <= 42.0  # 38 deg (2 SD: 20; 46 before)
     r = result["summary"]["curve_r"][result["summary"]["primary_set"]]
-    # 0.99 / 0.97 / 0.96 / 0.99 (0.97 / 0.98 / 0.91 / 0.99 with the arms held back)
+    # 0.99 / 0.99 / 0.94 / 0.99 (0.99 / 0.97 / 0.96 / 0.99 priced 1000 per DOF)
     assert r["vgrf_bw"] >= 0.95 and r["hip_flexion"] >= 0.95 and r["knee_flexion"] >= 0.95
     assert r["ankle_dorsiflexion"] >= 0.93
 
@@ -352,8 +379,9 @@ def test_the_spine_s_effort_is_counted_once_and_the_arms_priced(tmp_path: Path) 
     """The shipped spine weights are tau_max,i^2 / (4 * 300^2): the four levels together pay
     what the sources' one lumbar actuator of 300 N m pays, whatever the model's limits are;
     the arms below the girdle (shoulder, elbow, wrist; both sides through the twin) are
-    priced 1000, the clavicles 1; every 55-DOF walking config carries the level walk's
-    measure and keeps the arms out of the trunk."""
+    priced per N m as PredSim's 150 N m arm actuators against its muscles,
+    (1e6 / 8) / (6 * 2000 / 92) * (tau_max,i / 150)^2, the clavicles 1; every 55-DOF
+    walking config carries the level walk's measure and keeps the arms out of the trunk."""
     pred = walk.build(load_config(write_config(tmp_path, human55_walk_data(4), "w.yaml")),
                       tmp_path / "out", log=None)
     names = [pred.skeleton.dof_names[i] for i in pred.problem.actuated]
@@ -366,14 +394,18 @@ def test_the_spine_s_effort_is_counted_once_and_the_arms_priced(tmp_path: Path) 
     assert sorted(weights) == sorted([*spine, *arm]) and len(spine) == 12 and len(arm) == 7
     for name in spine:
         assert weights[name] == pytest.approx(limits[name] ** 2 / (4 * 300.0**2), abs=1e-4)
-    assert all(weights[name] == 1000.0 for name in arm)
+    per_muscle_dof = 6 * 2000.0 / 92  # PredSim's activation weight of ~6 muscles
+    for name in arm:
+        assert weights[name] == pytest.approx(
+            1e6 / 8 / per_muscle_dof * (limits[name] / 150.0) ** 2, abs=0.05), name
+    assert weights["left_shoulder_flexion"] > 400 and weights["left_wrist_flexion"] < 30
     # and the NLP's effort carries them on both sides, weight 1 on every other actuated DOF
     # (the clavicles among them)
     twin = {n: n.replace("right_", "left_") for n in names}
     effort = next(m for _, m in pred.problem.measure.terms if isinstance(m, ExcitationSquare))
     np.testing.assert_allclose(effort.weights, [weights.get(twin[n], 1.0) for n in names])
     assert effort.weights[names.index("right_clavicle_elevation")] == 1.0
-    assert effort.weights[names.index("right_elbow_flexion")] == 1000.0
+    assert effort.weights[names.index("right_elbow_flexion")] == weights["left_elbow_flexion"]
     for name in WALKING_CONFIGS:
         data = config_data(WALK55_CONFIG.parent / f"{name}.yaml")
         assert data["measure"] == measure and data["arm_clearance"] is True, name

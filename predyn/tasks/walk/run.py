@@ -791,15 +791,35 @@ ARMS_HELD = {"left_shoulder_abduction": (-10.0, 30.0), "left_elbow_flexion": (0.
              "left_shoulder_flexion": (-30.0, 30.0)}
 
 
+#: Effort weight (at least) of each arm DOF below the girdle in the held solve of
+#: :func:`solve_arms_held_first`: the arms priced dear there keep still while the legs and
+#: trunk find their gait. Measured (docs/walking.md, Initial guess) on ``configs/walk.yaml
+#: --cold``, whose arms are priced per N m (153-426 at shoulder and elbow): held at those
+#: prices 294 + 84 iterations, 434 s, to 0.2336 s; held at 1000, 148 + 34 iterations, to
+#: 0.1680 s, below the library's best until then.
+HELD_ARM_PRICE = 1000.0
+#: human55's DOF groups of the arm below the girdle, whose effort the held solve prices
+HELD_ARM_GROUPS = ("shoulder", "elbow", "wrist")
+
+
 def arms_held_config(cfg: WalkConfig, both_sides: bool = False) -> WalkConfig:
     """The config with the arms held by :data:`ARMS_HELD` (the config's own ranges of those
-    DOF kept); ``both_sides``: named for the right arm too (a stride's ranges have no
-    twins)."""
+    DOF kept) and priced at least :data:`HELD_ARM_PRICE` each; ``both_sides``: named for
+    the right arm too (a stride's ranges have no twins)."""
     ranges = dict(ARMS_HELD)
     if both_sides:
-        ranges |= {k.replace("left_", "right_", 1): v for k, v in ARMS_HELD.items()}
+        ranges |= {twin_name(k): v for k, v in ARMS_HELD.items()}
     data = cfg.model_dump()
     data["joint_ranges"] = {**{k: list(v) for k, v in ranges.items()}, **data["joint_ranges"]}
+    if isinstance(data["measure"], dict):  # (a measure of several terms keeps its weights)
+        weights = data["measure"].get("joint_weights") or {}
+        for left in (dof for group in HELD_ARM_GROUPS
+                     for dof in human55.HUMAN55_DOF_GROUPS[f"left_{group}"]):
+            # both sides named, with one weight: a walk's weights act on twins too
+            price = max(float(weights.get(left, weights.get(twin_name(left), 1.0))),
+                        HELD_ARM_PRICE)
+            weights |= {left: price, twin_name(left): price}
+        data["measure"]["joint_weights"] = weights
     return derived_config(cfg, data)
 
 
@@ -807,17 +827,19 @@ def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa
                           log: TextIO | None) -> Solution:
     """The walk from a guess that is not a solved gait of its task (the sagittal stage's
     motion, the arms at rest or lent by another task's gait): solved first with the arms
-    held hanging (:data:`ARMS_HELD`, declared ranges), then, warm from that, with the
-    config's own ranges.
+    held hanging (:data:`ARMS_HELD`, declared ranges) and priced dear
+    (:data:`HELD_ARM_PRICE`), then, warm from that, as the config says.
 
-    From such a start the 55-DOF iterates fling the arms and end in a poor optimum (under
-    the shipped measure, which prices the arms' torques ×1000). Measured (docs/walking.md,
-    Initial guess): ``configs/walk.yaml --cold``, arms at rest, 446 iterations to objective
-    1.216 s with the arms abducted to 86° and the feet 0.75 m apart; held, then released,
-    146 + 36 iterations to 0.2069 s, 1.3 % above the library's optimum. At 0.9 m/s (no
-    library match; the entry's arms lent) 271 iterations, 281 s, to 0.566 s; held, 66 + 38,
-    84 s, to 0.166 s. Nothing of the hold stays in the problem. A held solve that does not
-    converge is not a start: the walk is then solved from the guess directly.
+    From such a start the 55-DOF iterates fling the arms and end in a poor optimum.
+    Measured (docs/walking.md, Initial guess) on ``configs/walk.yaml --cold``, the arms at
+    rest: under the previous measure (the arms priced 1000 per DOF) 446 iterations to 1.216
+    s with the arms abducted to 86° and the feet 0.75 m apart, held 146 + 36 to 0.2069 s; at
+    0.9 m/s (no library match; the entry's arms lent) 271 iterations, 281 s, to 0.566 s, held
+    66 + 38, 84 s, to 0.166 s. Under the shipped measure (the arms priced per N m, 153-426
+    at shoulder and elbow) 153 iterations to 2.28 s unheld, 294 + 84 to 0.2336 s held at
+    those prices, 148 + 34 to 0.1680 s held at 1000. Nothing of the hold stays in the
+    problem. A held solve that does not converge is not a start: the walk is then solved
+    from the guess directly.
     """
     held = build(arms_held_config(pred.config, both_sides=pred.is_stride), out, log=log)
     held.study.name = f"{pred.study.name or 'walk'}, the arms held"
