@@ -31,8 +31,8 @@ joint_ranges: {right_knee_flexion: [0.0, 20.0]}   # deg: the brace
 # actuators against its muscles (excitation weight 1e6 over 8 actuators against activation
 # weight 2000 over 92 muscles of ~6 per leg DOF): weight 959 (tau_max / 150 N m)^2, so
 # shoulder flexion and abduction 425.9, rotation 153.3, elbow 345.0, pronation 9.6, wrist
-# 26.6 and 17.0. Unpriced, the arms are a cheap counterweight held behind the back; priced
-# 1000 each, the feet 0.21 m apart take their part (docs/walking.md, Physiology, Results).
+# 26.6 and 17.0 (1000 each before, whatever the DOF's strength). Unpriced, the arms are a
+# cheap counterweight held behind the back (docs/walking.md, Physiology, Results).
 measure:
   kind: effort
   passive_weight: 3.0
