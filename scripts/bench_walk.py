@@ -77,7 +77,10 @@ with f and g expanded to SX (``IpoptSolver(expand=True)``; predyn keeps them MX 
 block Hessian, which stays MX here too): cheaper Jacobian calls against a longer set-up
 (``scripts/bench_nlp_functions.py`` times the two apart); ``casadi-jacobian`` is the previous
 version's Jacobian of the constraints, CasADi's sweep of the MX graph instead of the one
-assembled from per-point Jacobians (``transcription.block_jacobian``).
+assembled from per-point Jacobians (``transcription.block_jacobian``); ``unheld-arms`` solves
+a 55-DOF walk not started from its own gait (``--starts cold``) directly, without the held
+arms of ``walk.solve_arms_held_first``; ``held-at-own-price`` holds them at the config's own
+arm weights instead of ``walk.HELD_ARM_PRICE`` (docs/walking.md, Initial guess).
 
 Ratios against a reference of the same run: ``library`` / ``cold`` and ``+mult`` / ``-mult``
 (iterations and wall). Prints a table and, last, one JSON line with every figure.
@@ -207,7 +210,7 @@ def child(spec: dict) -> dict:
 
 #: ``--probe`` names (docs/walking.md, Speed: tried and not kept)
 PROBES = ("degenerate-hessian", "stretched-multipliers", "fine-multipliers", "free-anchors",
-          "distal-stiffness", "expand", "casadi-jacobian")
+          "distal-stiffness", "expand", "casadi-jacobian", "unheld-arms", "held-at-own-price")
 #: ``distal-stiffness``'s DOF: the nearly flat directions of the reduced Hessian at the
 #: library entry (``scripts/curvature_walk.py --at library``): forearm, wrist and head,
 #: which have damping only
@@ -316,6 +319,18 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
             return sol
 
         Study.solve = oracle
+    elif name == "unheld-arms":
+        from predyn.tasks.walk import run as walk_run
+
+        def unheld(pred, guess, out, log):  # noqa: ANN001, ANN202
+            # the walk solved from the guess directly, as before solve_arms_held_first
+            return pred.study.solve(walk_run.ground_start(pred, guess), keep_failed=out)
+
+        walk_run.solve_arms_held_first = unheld  # (solve_from looks it up when it runs)
+    elif name == "held-at-own-price":
+        from predyn.tasks.walk import run as walk_run
+
+        walk_run.HELD_ARM_PRICE = 0.0  # the held solve keeps the config's arm weights
     elif name in ("expand", "casadi-jacobian"):
         plain_solve = solver_cls.solve
         expand = name == "expand"

@@ -37,3 +37,34 @@ def test_a_run_against_its_reference_run() -> None:
     # a reference row is no cold run for the library / cold ratio
     lib = {**row, "start": "library", "iterations": 4, "process_wall_s": 1.5}
     assert {r["run"] for r in _bench().ratios([row, ref, lib])} == {"cold", "library"}
+
+
+def test_the_arm_hold_probes_take_the_hold_or_its_price_away(tmp_path, monkeypatch) -> None:
+    """--probe held-at-own-price: the held solve keeps the config's arm weights;
+    --probe unheld-arms: a walk not started from its own gait is solved from its guess at
+    once, with no held solve before."""
+    from types import SimpleNamespace
+
+    from predyn.config import load_config
+    from predyn.tasks.walk import run as walk_run
+    from tests.conftest import human55_walk_data, write_config
+
+    bench = _bench()
+    for name in ("HELD_ARM_PRICE", "solve_arms_held_first", "ground_start"):
+        monkeypatch.setattr(walk_run, name, getattr(walk_run, name))  # restored afterwards
+    cfg = load_config(write_config(tmp_path, human55_walk_data(4), "w.yaml"))
+    own = cfg.joint_weights()["left_shoulder_flexion"]
+    assert own < 1000.0
+    assert walk_run.arms_held_config(cfg).joint_weights()["left_shoulder_flexion"] == 1000.0
+    bench.apply_probe("held-at-own-price", None, None, 0.5)
+    assert walk_run.arms_held_config(cfg).joint_weights()["left_shoulder_flexion"] == own
+
+    solves: list[object] = []
+    study = SimpleNamespace(solve=lambda guess, keep_failed=None: solves.append(guess) or "step")
+    monkeypatch.setattr(walk_run, "ground_start", lambda pred, guess: guess)
+    monkeypatch.setattr(walk_run, "build", lambda *a, **k: (_ for _ in ()).throw(
+        AssertionError("a held walk was built")))
+    bench.apply_probe("unheld-arms", None, None, 0.5)
+    assert walk_run.solve_arms_held_first(SimpleNamespace(study=study), "guess", None,
+                                          None) == "step"
+    assert solves == ["guess"]
