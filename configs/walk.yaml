@@ -19,8 +19,9 @@ contact:
 # segment motions cost (PredSim's passive-torque and acceleration terms, Falisse et al. 2019;
 # docs/walking.md "Physiology"): passive moments are not free, a trunk rocking about the hips
 # is not either. The squared power of each active torque (|tau q'| / 100 W) prices the work
-# that effort alone leaves free: without it the whole body yaws ~75 deg about the stance hip
-# (docs/walking.md, Results "A cost on the actuators' power"). The spine's effort counted
+# that effort alone leaves free: without it the whole body yawed ~75 deg about the stance hip
+# with the arms unpriced, and the step is 0.23 m wide with them priced (docs/walking.md,
+# Results "A cost on the actuators' power"). The spine's effort counted
 # once: human55 bends at four levels in series where one lumbar actuator of 300 N m carries
 # the moment in the sources, so each level's effort is weighted tau_max^2 / (4 * 300^2)
 # (flexion 250, bending 200, rotation 100 N m; docs/walking.md, Results). The arms below
