@@ -151,10 +151,10 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
   forces, and both integrated over the step (N m s; the change they make in the body's yaw
   momentum). The free moment of each foot is in it.
 - ``arm-prices``: ``configs/walk.yaml`` from the library with the arms below the girdle
-  priced as before this version, weight 1000 on each of the seven DOF whatever its
-  strength, and with the shipped per-N m price on the four DOF PredSim actuates (the
-  shoulder's three, the elbow's flexion) but 1000 on the forearm and the wrist, which
-  PredSim welds: which part of the shipped price moves the walk.
+  priced 1000 per DOF whatever its strength (the price before the per-N m rule), and with
+  the shipped per-N m price on the four DOF PredSim actuates (the shoulder's three, the
+  elbow's flexion) but 1000 on the forearm and the wrist, which PredSim welds: which part
+  of the shipped price moves the walk.
 - ``arm-clearance``: per elbow and wrist of a walk folder's gait cycle, its least clearance
   from the trunk (the rows of ``arm_clearance_min``: 1 on the drawn trunk's surface, 0 on
   its axis), the share of the cycle it is inside, and where it is then in the pelvis frame.
