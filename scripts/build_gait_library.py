@@ -68,6 +68,10 @@ STARTS = ("cold", "library", "arms-down", "arms-hanging", "pelvis-held", "via-st
 #: library name -> (config it is solved from, its starts in order; see the docstring)
 GAITS = {"human55_walk_1.3": (ROOT / "configs" / "walk.yaml",
                               ("cold", "library", "pelvis-held", "arms-down", "via-stride")),
+         # fast walking: from the 1.3 m/s walk (``--from`` its walk_fast folder the first
+         # time), so that walk_fast and the tasks near it start from a gait of their speed
+         "human55_walk_1.6": (ROOT / "configs" / "walk_fast.yaml",
+                              ("library", "pelvis-held", "arms-down")),
          "human55_stair_0.17": (ROOT / "configs" / "stair_step.yaml",
                                 ("level-first", "library"))}
 #: the declared arm ranges of the arms-down continuation (deg; each applies to both sides)

@@ -10,10 +10,11 @@ from pathlib import Path
 import pytest
 
 from predyn.config import load_config
+from predyn.config.loader import config_from_data
 from predyn.task.contact import same_ground
 from predyn.tasks.walk import library as gait_library
 from predyn.tasks.walk import run as walk
-from tests.conftest import SMALL_WALK_SOLVER, sagittal_walk_data, write_config
+from tests.conftest import SMALL_WALK_SOLVER, config_data, sagittal_walk_data, write_config
 
 
 def _config(tmp: Path, name: str, **changes: object) -> Path:
@@ -103,17 +104,25 @@ def test_a_stair_starts_only_from_a_stair_of_a_near_rise(library) -> None:
 
 
 def test_the_shipped_configs_find_their_shipped_entries() -> None:
-    """The README walk starts from the level entry, the stair config from the stair entry,
-    and the slope from the level one (a start only: another ground)."""
+    """The README walk starts from the level entry, the fast walk from the fast entry, the
+    stair config from the stair entry, and the slope from the level one (a start only:
+    another ground); a task between the two speeds from the nearer."""
     root = Path(__file__).resolve().parents[1] / "configs"
     found = {}
-    for name in ("walk", "stair_step", "walk_slope"):
+    for name in ("walk", "walk_fast", "stair_step", "walk_slope"):
         pred = walk.build(load_config(root / f"{name}.yaml"), None, log=None)
         gait = gait_library.nearest(pred)
         found[name] = (gait.folder.name, gait.same_nlp(pred))
     assert found == {"walk": ("human55_walk_1.3", True),
+                     "walk_fast": ("human55_walk_1.6", True),
                      "stair_step": ("human55_stair_0.17", True),
                      "walk_slope": ("human55_walk_1.3", False)}
+    data = config_data(root / "walk.yaml")
+    data["model"] = str(root.parent / "models" / "human55.urdf")
+    for speed, entry in ((1.4, "human55_walk_1.3"), (1.55, "human55_walk_1.6")):
+        data["speed"] = speed
+        pred = walk.build(config_from_data(data, root / "walk.yaml"), None, log=None)
+        assert gait_library.nearest(pred).folder.name == entry, speed
 
 
 def test_an_entry_s_multipliers_apply_only_under_its_own_measure(library,
