@@ -53,6 +53,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # girdle priced x100-x3000
     python scripts/walk_probes.py power-weights [--out DIR]    # 55 DOF, the power cost's
                                                                # weight 0-3
+    python scripts/walk_probes.py midpoint-smoothing [--out DIR]  # 55 DOF, the midpoint
+                                                               # smoothing x0.25 and x4
     python scripts/walk_probes.py ground-yaw DIR               # the ground's moment about
                                                                # the vertical through the CoM
     python scripts/walk_probes.py arm-prices [--out DIR]       # 55 DOF, the arms priced
@@ -144,6 +146,9 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
 - ``power-weights``: ``configs/walk.yaml`` from the library with ``measure.power_weight`` at
   ``POWER_WEIGHTS`` instead of 0.3: what the one weight chosen on the 55-DOF features does
   to the walk with the arms priced (the step's width, the pelvis's roll and turn).
+- ``midpoint-smoothing``: ``configs/walk.yaml`` from the library with
+  ``transcription.midpoint_smoothing`` at ``MIDPOINT_SMOOTHINGS`` instead of 1: how much the
+  regularization, which weighs ~6 % of what IPOPT minimizes at the entry, moves the walk.
 - ``ground-yaw``: the contact forces' moment about the vertical through the whole body's
   centre of mass over a walk folder's step, M_z = sum_p (-dy_p f_x,p + dx_p f_y,p) with
   (dx_p, dy_p) the contact point's offset from the CoM (N m): the part of the fore-aft forces
@@ -758,6 +763,16 @@ def power_weights(out: Path) -> dict[str, object]:
             for w in POWER_WEIGHTS}
 
 
+#: midpoint-smoothing: the transcription's midpoint smoothing weight (the shipped 1 aside)
+MIDPOINT_SMOOTHINGS = (0.25, 4.0)
+
+
+def midpoint_smoothing(out: Path) -> dict[str, object]:
+    return {f"midpoint smoothing {w:g}": predict(WALK, out / f"s{w:g}",
+                                                 {"transcription.midpoint_smoothing": w})
+            for w in MIDPOINT_SMOOTHINGS}
+
+
 def hip_rotation_spring(out: Path) -> dict[str, object]:
     return with_springs(out, "_hip_rotation", HIP_ROTATION_SPRINGS,
                         "hip rotation spring {:g} N m/rad")
@@ -924,7 +939,7 @@ SOLVE_PROBES = {"ankle-bound": ankle_bound, "hip-rotation": hip_rotation,
                 "spine-rotation-spring": spine_rotation_spring,
                 "work-cost": work_cost, "carried-arms": carried_arms,
                 "arm-actuators": arm_actuators, "power-weights": power_weights,
-                "arm-prices": arm_prices}
+                "arm-prices": arm_prices, "midpoint-smoothing": midpoint_smoothing}
 #: probes that read walk folders instead: how many, and the probe
 FOLDER_PROBES = {"free-moment": (1, free_moment), "yaw-momentum": (1, yaw_momentum),
                  "ground-yaw": (1, ground_yaw),

@@ -176,3 +176,21 @@ def test_the_ground_turns_the_body_by_its_fore_aft_forces_on_the_feet_s_width() 
     turned = moment(0.2, fy=50.0)  # 50 N to the left at 0.3 m ahead of the CoM
     assert turned["lateral forces"] == pytest.approx(15.0)
     assert turned["both"] == pytest.approx(-5.0)
+
+
+def test_midpoint_smoothing_changes_the_one_transcription_key(tmp_path: Path,
+                                                              monkeypatch) -> None:
+    """midpoint-smoothing: one walk per weight, each with only the smoothing's key set."""
+    probes = _walk_probes()
+    seen: dict[str, dict[str, object]] = {}
+
+    def fake_predict(config, out, changes):  # noqa: ANN001, ANN202
+        seen[out.name] = changes
+        return {}
+
+    monkeypatch.setattr(probes, "predict", fake_predict)
+    rows = probes.midpoint_smoothing(tmp_path)
+    assert len(rows) == len(probes.MIDPOINT_SMOOTHINGS) >= 2
+    assert 1.0 not in probes.MIDPOINT_SMOOTHINGS  # (the shipped weight is the reference)
+    for w in probes.MIDPOINT_SMOOTHINGS:
+        assert seen[f"s{w:g}"] == {"transcription.midpoint_smoothing": w}
