@@ -183,6 +183,8 @@ class Study:
             "transcription_s": build_s,
             "nodes": nlp.info.get("nodes"),
             "dynamics_residual": _dynamics_residual(nlp, result.g),
+            # what IPOPT minimized: objective / objective_nominal + midpoint_smoothing
+            "objective_nominal": float(nlp.info.get("objective_nominal", 1.0)),
         }
         if reg is not None:
             summary["midpoint_smoothing"] = reg_value

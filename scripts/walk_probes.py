@@ -523,17 +523,13 @@ def ground_yaw(folder: Path) -> dict[str, object]:
     mass (see the module docstring): its extremes (N m) and its integral over the step
     (N m s), from the fore-aft forces' lateral levers, the lateral forces' fore-aft levers,
     and both."""
-    import pinocchio as pin
+    from predyn.viz.frames import center_of_mass_path
 
     step = Solution.load(folder)
     pred = walk_of(folder)
-    model = pin.buildModelFromUrdf(str(pred.skeleton.path))
-    data = model.createData()
     u = step.controls[pred.contact.name]
     x, f = pred.contact.positions_at(step.q), pred.contact.world_forces(u)
-    com = np.array([pin.centerOfMass(model, data, step.q[:, j])
-                    for j in range(step.t.size)]).T
-    parts = yaw_moment_parts(x, f, com)
+    parts = yaw_moment_parts(x, f, center_of_mass_path(pred.skeleton.model, step.q))
     return {k: {"min_nm": float(m.min()), "max_nm": float(m.max()),
                 "impulse_nms": float(np.trapezoid(m, step.t)),
                 "abs_impulse_nms": float(np.trapezoid(np.abs(m), step.t))}
@@ -745,11 +741,10 @@ PREDSIM_ARM_DOFS = ("left_shoulder_flexion", "left_shoulder_abduction",
 
 
 def arm_prices(out: Path) -> dict[str, object]:
-    from predyn.skeleton.human55 import HUMAN55_DOF_GROUPS
+    from predyn.skeleton.human55 import arm_below_girdle
 
     shipped = read_yaml(WALK)["measure"]["joint_weights"]
-    arm = [dof for part in ("shoulder", "elbow", "wrist")
-           for dof in HUMAN55_DOF_GROUPS[f"left_{part}"]]
+    arm = arm_below_girdle("left")
     flat = {**shipped, **{dof: 1000.0 for dof in arm}}
     welded = {**shipped, **{dof: 1000.0 for dof in arm if dof not in PREDSIM_ARM_DOFS}}
     return {"every arm DOF x1000": predict(WALK, out / "x1000",
@@ -768,9 +763,8 @@ MIDPOINT_SMOOTHINGS = (0.25, 4.0)
 
 
 def midpoint_smoothing(out: Path) -> dict[str, object]:
-    return {f"midpoint smoothing {w:g}": predict(WALK, out / f"s{w:g}",
-                                                 {"transcription.midpoint_smoothing": w})
-            for w in MIDPOINT_SMOOTHINGS}
+    return with_vgrf_maxima(out, "transcription.midpoint_smoothing", MIDPOINT_SMOOTHINGS,
+                            "midpoint smoothing {:g}")
 
 
 def hip_rotation_spring(out: Path) -> dict[str, object]:

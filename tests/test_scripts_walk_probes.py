@@ -189,8 +189,9 @@ def test_midpoint_smoothing_changes_the_one_transcription_key(tmp_path: Path,
         return {}
 
     monkeypatch.setattr(probes, "predict", fake_predict)
+    monkeypatch.setattr(probes, "vgrf_maxima_at", lambda folder: [])
     rows = probes.midpoint_smoothing(tmp_path)
     assert len(rows) == len(probes.MIDPOINT_SMOOTHINGS) >= 2
     assert 1.0 not in probes.MIDPOINT_SMOOTHINGS  # (the shipped weight is the reference)
     for w in probes.MIDPOINT_SMOOTHINGS:
-        assert seen[f"s{w:g}"] == {"transcription.midpoint_smoothing": w}
+        assert seen[f"midpoint_smoothing_{w:g}"] == {"transcription.midpoint_smoothing": w}

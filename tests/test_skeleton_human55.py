@@ -381,3 +381,14 @@ def test_skeleton_physical_facts_come_from_the_model():
                if not names[k].startswith(("left_", "right_")))
     rot = set(sk.rotational_dofs)
     assert names.index("pelvis_tx") not in rot and i in rot
+
+
+def test_the_arm_below_the_girdle_is_shoulder_elbow_and_wrist() -> None:
+    from predyn.skeleton.human55 import arm_below_girdle
+
+    assert arm_below_girdle() == ("left_shoulder_flexion", "left_shoulder_abduction",
+                                  "left_shoulder_rotation", "left_elbow_flexion",
+                                  "left_elbow_pronation", "left_wrist_flexion",
+                                  "left_wrist_deviation")
+    assert arm_below_girdle("right") == tuple(d.replace("left_", "right_")
+                                              for d in arm_below_girdle("left"))

@@ -86,6 +86,10 @@ def test_midpoint_smoothing_is_reported_apart_from_the_measure(pendulum, true_mo
     assert plain.converged and smooth.converged
     assert "midpoint_smoothing" not in plain.summary
     assert smooth.summary["midpoint_smoothing"] > 0.0
+    # the nominal the NLP divided the measure by, reported beside the smoothing's value
+    nlp = HermiteSimpson(20).transcribe(problem, interpolated_guess(problem))
+    assert smooth.summary["objective_nominal"] == pytest.approx(
+        nlp.info["objective_nominal"], rel=1e-12) and nlp.info["objective_nominal"] > 0
 
     def simpson(sol):
         y = sol.tau[0] ** 2

@@ -366,6 +366,13 @@ HUMAN55_DOF_GROUPS: dict[str, tuple[str, ...]] = {
     **{f"{side}_toe": (f"{side}_toe_flexion",) for side in ("left", "right")},
 }
 UNACTUATED_DOFS: tuple[str, ...] = HUMAN55_DOF_GROUPS["global"]
+
+
+def arm_below_girdle(side: str = "left") -> tuple[str, ...]:
+    """The DOF of one arm below the shoulder girdle (shoulder, elbow, wrist): the arm's
+    torque actuators that the walks price (the clavicles are the girdle)."""
+    return tuple(dof for part in ("shoulder", "elbow", "wrist")
+                 for dof in HUMAN55_DOF_GROUPS[f"{side}_{part}"])
 CONTACT_FRAMES: tuple[str, ...] = tuple(f"{side}_{p}" for side in ("left", "right")
                                         for p in ("heel", "met1", "met5", "toe"))
 

@@ -798,8 +798,6 @@ ARMS_HELD = {"left_shoulder_abduction": (-10.0, 30.0), "left_elbow_flexion": (0.
 #: prices 294 + 84 iterations, 434 s, to 0.2336 s; held at 1000, 146 + 34 iterations, 209 s,
 #: to the walk the library's entry was then found from (0.1680 s in its own NLP).
 HELD_ARM_PRICE = 1000.0
-#: human55's DOF groups of the arm below the girdle, whose effort the held solve prices
-HELD_ARM_GROUPS = ("shoulder", "elbow", "wrist")
 
 
 def arms_held_config(cfg: WalkConfig, both_sides: bool = False) -> WalkConfig:
@@ -813,8 +811,7 @@ def arms_held_config(cfg: WalkConfig, both_sides: bool = False) -> WalkConfig:
     data["joint_ranges"] = {**{k: list(v) for k, v in ranges.items()}, **data["joint_ranges"]}
     if isinstance(data["measure"], dict):  # (a measure of several terms keeps its weights)
         weights = data["measure"].get("joint_weights") or {}
-        for left in (dof for group in HELD_ARM_GROUPS
-                     for dof in human55.HUMAN55_DOF_GROUPS[f"left_{group}"]):
+        for left in human55.arm_below_girdle("left"):
             # both sides named, with one weight: a walk's weights act on twins too
             price = max(float(weights.get(left, weights.get(twin_name(left), 1.0))),
                         HELD_ARM_PRICE)
