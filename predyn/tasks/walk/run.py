@@ -795,7 +795,7 @@ ARMS_HELD = {"left_shoulder_abduction": (-10.0, 30.0), "left_elbow_flexion": (0.
 #: :func:`solve_arms_held_first`: the arms priced dear there keep still while the legs and
 #: trunk find their gait. Measured (docs/walking.md, Initial guess) on ``configs/walk.yaml
 #: --cold``, whose arms are priced per N m (153-426 at shoulder and elbow): held at those
-#: prices 294 + 84 iterations, 434 s, to 0.2336 s; held at 1000, 146 + 34 iterations, 209 s,
+#: prices 289 + 84 iterations, 421 s, to 0.2336 s; held at 1000, 146 + 34 iterations, 209 s,
 #: to the walk the library's entry was then found from (0.1680 s in its own NLP).
 HELD_ARM_PRICE = 1000.0
 
@@ -833,7 +833,7 @@ def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa
     s with the arms abducted to 86° and the feet 0.75 m apart, held 146 + 36 to 0.2069 s; at
     0.9 m/s (no library match; the entry's arms lent) 271 iterations, 281 s, to 0.566 s, held
     66 + 38, 84 s, to 0.166 s. Under the shipped measure (the arms priced per N m, 153-426
-    at shoulder and elbow) 153 iterations to 2.28 s unheld, 294 + 84 to 0.2336 s held at
+    at shoulder and elbow) 153 iterations to 3.43 s unheld, 289 + 84 to 0.2336 s held at
     those prices, 146 + 34 to 0.1680 s held at 1000. Nothing of the hold stays in the
     problem. A held solve that does not converge is not a start: the walk is then solved
     from the guess directly.
