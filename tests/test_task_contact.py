@@ -58,7 +58,24 @@ def test_schedule_fractions() -> None:
 
 def test_independent_rows() -> None:
     J = np.array([[1.0, 0, 0], [2.0, 0, 0], [0, 1.0, 0], [1.0, 1.0, 0], [0, 0, 0]])
-    assert independent_rows(J) == [0, 2]
+    kept = independent_rows(J)
+    assert len(kept) == 2 and np.linalg.matrix_rank(J[kept]) == 2
+    # classes are taken in turn: the first keeps all its independent rows
+    assert independent_rows(J, classes=[[0], [1, 2, 3, 4]]) == [0, 2]
+
+
+def test_independent_rows_keep_the_best_conditioned_set() -> None:
+    # a foot on the ground moving in (x, y, yaw): heel at the origin, toe 0.2 m ahead and
+    # 0.03 m to the side. Taken in order, heel x, heel y and toe x are independent but fix
+    # the yaw only through the 0.03 m; the pivoted choice uses the toe's sideways row.
+    L, d = 0.2, 0.03
+    J = np.array([[1.0, 0, 0], [0, 1.0, 0], [1.0, 0, -d], [0, 1.0, L]])
+    in_order = [0, 1, 2]
+    assert np.linalg.matrix_rank(J[in_order]) == 3
+    kept = independent_rows(J)
+    assert len(kept) == 3 and 3 in kept
+    smallest = lambda rows: np.linalg.svd(J[rows], compute_uv=False).min()  # noqa: E731
+    assert smallest(kept) > 4 * smallest(in_order)
 
 
 @pytest.mark.parametrize("name", ["human55", "sagittal"])

@@ -75,6 +75,32 @@ def test_nlp_is_well_posed(tmp_path: Path) -> None:
     assert nlp.info["eom_scale_flat"][ty] == pytest.approx(weight, rel=1e-6)
 
 
+def test_stance_rows_are_as_well_conditioned_whichever_way_the_body_faces(
+        tmp_path: Path) -> None:
+    # The stance rows of a loaded set are chosen once, at the guess's pose. Rows that fix a
+    # flat foot's yaw through a short lever (the heel's and the first metatarsal's fore-aft
+    # rows, 3 cm apart sideways) lose rank when the foot turns out by ~10 deg, and IPOPT's
+    # multipliers on them then grew to 3e8 in the cold walk (docs/walking.md, Speed).
+    pred = _prediction(tmp_path, nodes=12)
+    nlp = pred.study.transcription.transcribe(pred.problem, walk.kinematic_guess(pred))
+    rows = nlp.constraint_groups["contact_stance"]
+    free = np.flatnonzero(nlp.lbx < nlp.ubx)
+    J = ca.Function("J", [nlp.x], [ca.jacobian(nlp.g[rows], nlp.x)])
+    scale = nlp.unpack(np.ones(nlp.x0.size))["q"]
+    at = np.rint(nlp.unpack(np.arange(nlp.x0.size, dtype=float))["q"] / scale).astype(int)
+    yaw = pred.skeleton.dof_names.index("pelvis_rotation")
+
+    def least_singular_value(turn_deg: float) -> float:
+        x = np.array(nlp.x0, float)
+        x[at[yaw]] += np.radians(turn_deg) / scale[yaw]
+        return np.linalg.svd(np.asarray(J(x).full())[:, free], compute_uv=False)[-1]
+
+    facing = least_singular_value(0.0)
+    assert facing > 0.1
+    for turn in (-20.0, -15.0, -10.0, -5.0, 5.0, 10.0, 20.0):
+        assert least_singular_value(turn) > 0.8 * facing, turn
+
+
 def test_the_arms_are_kept_outside_the_trunk(tmp_path: Path) -> None:
     """arm_clearance: true: a row per elbow and wrist at every point but the last (the
     mirror's image of the first), >= 1; off (the schema's default; the shipped 55-DOF walks

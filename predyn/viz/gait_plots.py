@@ -15,6 +15,13 @@ from predyn.viz.plots import plt, save_png  # plots selects the Agg backend firs
 JOINTS = ("hip_flexion", "knee_flexion", "ankle_flexion")
 LABELS = {"hip_flexion": "hip flexion", "knee_flexion": "knee flexion",
           "ankle_flexion": "ankle dorsiflexion"}
+#: Margins of each figure (fractions of its size), fixed: matplotlib's tight layout measured
+#: every label's extent and took ~0.4 s of the ~1.2 s these four figures cost.
+FIXED_MARGINS = {
+    "panels_3": {"left": 0.065, "right": 0.99, "bottom": 0.15, "top": 0.91, "wspace": 0.2},
+    "grf": {"left": 0.08, "right": 0.99, "bottom": 0.15, "top": 0.91, "wspace": 0.28},
+    "cop": {"left": 0.1, "right": 0.98, "bottom": 0.13, "top": 0.92, "wspace": 0.35},
+}
 
 
 def _fine(solution, n: int = 400) -> tuple[np.ndarray, dict[str, np.ndarray]]:  # noqa: ANN001
@@ -37,7 +44,7 @@ def _joint_panels(pct: np.ndarray, names: list[str], values: np.ndarray, side: s
         ax.grid(alpha=0.3)
     axes[0].set_ylabel(ylabel)
     axes[0].legend()
-    fig.tight_layout()
+    fig.subplots_adjust(**FIXED_MARGINS["panels_3"])
     return save_png(fig, path)
 
 
@@ -75,7 +82,7 @@ def plot_gait(cycle, out: str | Path, body_weight: float, side: str = "right",  
         ax.set_ylabel("force (BW)")
         ax.grid(alpha=0.3)
     axes[0].legend()
-    fig.tight_layout()
+    fig.subplots_adjust(**FIXED_MARGINS["grf"])
     paths.append(save_png(fig, out / "gait_grf.png"))
 
     fig, axes = plt.subplots(1, 2, figsize=(8, 3.6))
@@ -95,7 +102,7 @@ def plot_gait(cycle, out: str | Path, body_weight: float, side: str = "right",  
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-    fig.tight_layout()
+    fig.subplots_adjust(**FIXED_MARGINS["cop"])
     paths.append(save_png(fig, out / "gait_cop.png"))
     return paths
 

@@ -78,17 +78,38 @@ def point_positions(model: object, frames: Sequence[str]) -> ca.Function:
     return frame_positions(model, list(frames))
 
 
-def independent_rows(J: np.ndarray, tol: float = 1e-8) -> list[int]:
-    """Indices of a maximal linearly independent subset of the rows of J, in order."""
-    chosen: list[int] = []
+def independent_rows(J: np.ndarray, tol: float = 1e-8,
+                     classes: Sequence[Sequence[int]] | None = None) -> list[int]:
+    """Indices (ascending) of a maximal linearly independent subset of the rows of J.
+
+    ``classes`` (default: all rows, one class): index groups taken in turn, each completing
+    the subset as far as its rows can. Within a class the rows are pivoted (Businger and
+    Golub's column pivoting, on the rows): the next row kept is the one with the largest
+    component orthogonal to the rows kept before, until none exceeds ``tol`` times J's
+    largest entry. Of several subsets that span the same rows this keeps one whose smallest
+    singular value is large, so the rows stay independent away from the pose J was taken at.
+    Taking rows in their order instead kept, on a flat foot, the heel's and the first
+    metatarsal's fore-aft rows, which fix the foot's yaw only through the 3 cm between them
+    sideways: at iterates of a 55-DOF walk their least singular value fell to 3e-3 (0.05 for
+    the pivoted set) and IPOPT's multipliers on them grew to 3e8 (docs/walking.md, Speed).
+    """
+    n = J.shape[0]
+    if classes is None:
+        classes = [range(n)]
     scale = max(1.0, float(np.max(np.abs(J)))) if J.size else 1.0
-    for i in range(J.shape[0]):
-        if np.linalg.norm(J[i]) <= tol * scale:
-            continue
-        cand = chosen + [i]
-        if np.linalg.matrix_rank(J[cand], tol=tol * scale) == len(cand):
-            chosen.append(i)
-    return chosen
+    chosen: list[int] = []
+    basis = np.zeros((0, J.shape[1]))
+    for cls in classes:
+        left = [int(i) for i in cls]
+        while left:
+            residual = J[left] - (J[left] @ basis.T) @ basis
+            norms = np.linalg.norm(residual, axis=1)
+            k = int(np.argmax(norms))
+            if norms[k] <= tol * scale:
+                break
+            chosen.append(left.pop(k))
+            basis = np.vstack([basis, residual[k] / norms[k]])
+    return sorted(chosen)
 
 
 @dataclass(frozen=True)
@@ -300,7 +321,8 @@ class PointContact(ForceElement):
         selected = np.zeros((P, 2, M), dtype=bool)
         for group in self.groups():
             idx = self.group_indices(group)
-            cache: dict[tuple[int, ...], list[tuple[int, int]]] = {}
+            cache: dict[tuple, list[tuple[int, int]]] = {}
+            kept: tuple[tuple[int, int], ...] = ()  # the rows of the set loaded just before
             for j in range(M):
                 on = tuple(i for i in idx if loaded[i, j])
                 last = ends is not None and j == M - 1
@@ -311,10 +333,16 @@ class PointContact(ForceElement):
                         else:
                             lift.append(self._above(x, j * P + i))
                 if not on:
+                    kept = ()
                     continue
-                if on not in cache:
-                    cache[on] = self._independent(on, q_guess[:, j])
-                for i, c in cache[on]:
+                # a horizontal row the set before imposed stays, where it still can: a row
+                # dropped when the set changes would be tied to its anchor once more, and
+                # that row all but repeats the rows that keep the rest of the foot still
+                prefer = tuple((i, c) for i, c in kept if c != 2 and i in on)
+                if (on, prefer) not in cache:
+                    cache[on, prefer] = self._independent(on, q_guess[:, j], prefer)
+                kept = tuple(cache[on, prefer])
+                for i, c in cache[on, prefer]:
                     if last and c == 2:
                         continue
                     col = j * P + i
@@ -391,13 +419,16 @@ class PointContact(ForceElement):
         traj.add_constraint("foot_distance", ca.vertcat(*rows) / POSITION_SCALE,
                             lower=sep.distance / POSITION_SCALE, upper=np.inf)
 
-    def _independent(self, on: tuple[int, ...], q: np.ndarray) -> list[tuple[int, int]]:
+    def _independent(self, on: tuple[int, ...], q: np.ndarray,
+                     prefer: tuple[tuple[int, int], ...] = ()) -> list[tuple[int, int]]:
         """Independent stance rows (point, axis 0/1/2) of a loaded set: normal rows first.
 
-        Greedy selection on the position Jacobians at the stance pose q (the guess where the
-        set is first loaded): a row is kept when it is linearly independent of those kept
-        before it. The normal row of a point is d(z - h)/dq, with the loaded surface's slope
-        (dh/dx, dh/dy) = (-n_x / n_z, -n_y / n_z) from its one normal n.
+        Chosen on the position Jacobians at the stance pose q (the guess where the set is
+        first loaded): every independent normal row, then the horizontal rows of ``prefer``
+        (those the set loaded before imposed), then the other horizontal rows, each class
+        pivoted for the best-conditioned set (:func:`independent_rows`). The normal row of
+        a point is d(z - h)/dq, with the loaded surface's slope (dh/dx, dh/dy) = (-n_x /
+        n_z, -n_y / n_z) from its one normal n.
         """
         J = np.asarray(self._jacobian(q))
         n = self.R[:, 2]
@@ -409,7 +440,11 @@ class PointContact(ForceElement):
             if c == 2:
                 row = row - slope[0] * J[3 * i] - slope[1] * J[3 * i + 1]
             rows.append(row)
-        return [cand[k] for k in independent_rows(np.array(rows))]
+        normal = list(range(len(on)))
+        first = [k for k in range(len(on), len(cand)) if cand[k] in prefer]
+        rest = [k for k in range(len(on), len(cand)) if cand[k] not in prefer]
+        return [cand[k] for k in independent_rows(np.array(rows),
+                                                   classes=[normal, first, rest])]
 
     # -- numeric views ---------------------------------------------------------------------
     def positions_at(self, q: np.ndarray) -> np.ndarray:
