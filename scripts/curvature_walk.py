@@ -3,11 +3,12 @@
 Usage::
 
     OMP_NUM_THREADS=1 python scripts/curvature_walk.py [--config configs/walk.yaml]
-        [--at library,cold5] [--top 8] [--json out.json]
+        [--at library,cold5,held31] [--top 8] [--json out.json]
 
 At an iterate (x, λ, z) of the walk's NLP (``library``: the shipped library gait with its
 multipliers, in the NLP they belong to; ``coldK``: IPOPT stopped after K iterations
-(``max_iter``) from the sagittal-stage start, its x and multipliers), the Hessian of the
+(``max_iter``) from the sagittal-stage start, its x and multipliers; ``heldK``: the same for
+the cold walk's first 55-DOF solve, the arms held), the Hessian of the
 Lagrangian W = ∇²(f + λᵀg) (scaled NLP, as IPOPT sees it) is split by term:
 
 * ``objective``: ∇²f (effort, force regularization, midpoint smoothing: all convex);
@@ -26,7 +27,10 @@ rows' Jacobian (fixed unknowns removed, as IPOPT removes them); δ_w must exceed
 most negative eigenvalue. The script computes that matrix densely, its most negative
 eigenvalues, and for each eigenvector u the contribution uᵀZᵀH_tZu of every term t (they
 add up to the eigenvalue), where the direction Zu lives (q, v, a, τ, f; which DOF; which
-point), and each term's own projected spectrum.
+point), and each term's own projected spectrum. It also lists the constraint groups by their
+largest multiplier: multipliers that grow without bound mark rows that are nearly
+dependent (``held31`` with the stance rows of an earlier version: 3.1e8 on the foot-flat
+rows, docs/walking.md, Speed).
 """
 
 from __future__ import annotations
@@ -75,13 +79,16 @@ def library_iterate(pred):  # noqa: ANN001, ANN201
                                                                         gait.folder.name}
 
 
-def cold_iterate(pred, cfg, iterations: int):  # noqa: ANN001, ANN201
+def _sagittal_start(pred, cfg):  # noqa: ANN001, ANN202
     # (the stage's generated sagittal model is written into a scratch folder)
     stage = walk.build(walk.sagittal_stage_config(cfg, pred), Path(tempfile.mkdtemp()),
                        log=None)
     first = stage.study.solve(walk.kinematic_guess(stage))
     first.summary["contact_frames"] = [p.frame for p in stage.contact.points]
-    nlp = pred.study.transcription.transcribe(pred.problem, walk.guess_from(pred, first))
+    return walk.guess_from(pred, first)
+
+
+def _stopped(pred, nlp, iterations: int):  # noqa: ANN001, ANN202
     solver = dataclasses.replace(pred.study.solver, max_iterations=iterations, stream=None,
                                  progress_every=0)
     res = solver.solve(nlp)
@@ -90,6 +97,32 @@ def cold_iterate(pred, cfg, iterations: int):  # noqa: ANN001, ANN201
         "status": res.status, "iterations": res.iterations,
         "constraint_violation": res.constraint_violation,
         "regularization_size": [float(r) for r in reg]}
+
+
+def cold_iterate(pred, cfg, iterations: int):  # noqa: ANN001, ANN201
+    nlp = pred.study.transcription.transcribe(pred.problem, _sagittal_start(pred, cfg))
+    return _stopped(pred, nlp, iterations)
+
+
+def held_iterate(pred, cfg, iterations: int):  # noqa: ANN001, ANN201
+    """The cold walk's first 55-DOF solve (the arms held, ``walk.solve_arms_held_first``)
+    stopped after ``iterations``; returns its prediction too (its problem is not ``pred``'s)."""
+    held = walk.build(walk.arms_held_config(pred.config), None, log=None)
+    guess = walk.ground_start(held, _sagittal_start(pred, cfg))
+    return (held, *_stopped(held, held.study.transcription.transcribe(held.problem, guess),
+                            iterations))
+
+
+def multiplier_report(nlp, lam_g: np.ndarray, top: int) -> str:  # noqa: ANN001
+    """The constraint groups by their largest |multiplier| (scaled NLP, as IPOPT has them)."""
+    lam = np.abs(np.asarray(lam_g, float).ravel())
+    rows = sorted(((float(lam[sl].max()), int((lam[sl] > 1e4).sum()), sl.stop - sl.start, name)
+                   for name, sl in nlp.constraint_groups.items() if sl.stop > sl.start),
+                  reverse=True)
+    lines = ["   largest |multiplier| by constraint group (rows above 1e4 / rows):"]
+    lines += [f"     {name:26s} {big:10.3e}  {n_big:4d} / {n}"
+              for big, n_big, n, name in rows[:top]]
+    return "\n".join(lines)
 
 
 # -- the Hessian by term -------------------------------------------------------------------
@@ -381,7 +414,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--config", default="configs/walk.yaml")
     ap.add_argument("--at", default="library,cold5",
-                    help="comma-separated iterates: library, coldK (K IPOPT iterations)")
+                    help="comma-separated iterates: library, coldK (K IPOPT iterations), heldK "
+                    "(the cold walk's held stage after K iterations)")
     ap.add_argument("--top", type=int, default=8)
     ap.add_argument("--json", type=Path)
     args = ap.parse_args(argv)
@@ -394,12 +428,15 @@ def main(argv: list[str] | None = None) -> int:
             nlp, x, lx, lg, meta = library_iterate(pred)
         elif at.startswith("cold"):
             nlp, x, lx, lg, meta = cold_iterate(pred, cfg, int(at[4:]))
+        elif at.startswith("held"):
+            pred, nlp, x, lx, lg, meta = held_iterate(pred, cfg, int(at[4:]))
         else:
             ap.error(f"--at: unknown iterate {at!r}")
         res = analyse(pred, nlp, x, np.asarray(lx, float), np.asarray(lg, float), args.top)
         res["meta"] = meta
         results[at] = res
         print(report(at, meta, res, args.top), flush=True)
+        print(multiplier_report(nlp, lg, args.top), flush=True)
     if args.json:
         args.json.write_text(json.dumps(results))
     print(json.dumps({k: {"negative": v["spectra"]["W+Sigma"]["negative"],
