@@ -78,6 +78,25 @@ def test_independent_rows_keep_the_best_conditioned_set() -> None:
     assert smallest(kept) > 4 * smallest(in_order)
 
 
+def test_a_loaded_set_keeps_the_horizontal_rows_of_the_set_before() -> None:
+    # At heel off the forefoot set follows foot flat. A horizontal row foot flat imposed
+    # and the forefoot set dropped would be tied to its anchor once more at heel off, and
+    # that row all but repeats the rows that keep the forefoot still (docs/walking.md).
+    sk = _skeleton("human55")
+    fc = PointContact(sk, POINTS, _step_schedule())
+    q = np.zeros(sk.nq)
+    q[sk.dof_names.index("pelvis_rotation")] = np.radians(15.0)
+    index = {p.frame: i for i, p in enumerate(POINTS)}
+    forefoot = tuple(index[f"right_{n}"] for n in ("met1", "met5", "toe"))
+    alone = fc._independent(forefoot, q)
+    assert len(alone) == 6 and [c for _, c in alone].count(2) == 3
+    before = next((i, c) for i in forefoot for c in (0, 1) if (i, c) not in alone)
+    rows = fc._independent(forefoot, q, (before,))
+    assert before in rows and len(rows) == 6
+    J = np.asarray(fc._jacobian(q))
+    assert np.linalg.matrix_rank(np.array([J[3 * i + c] for i, c in rows]), tol=1e-8) == 6
+
+
 @pytest.mark.parametrize("name", ["human55", "sagittal"])
 def test_contact_kinematics_match_pinocchio(name: str) -> None:
     sk = _skeleton(name)
