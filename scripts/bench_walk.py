@@ -80,7 +80,10 @@ version's Jacobian of the constraints, CasADi's sweep of the MX graph instead of
 assembled from per-point Jacobians (``transcription.block_jacobian``); ``unheld-arms`` solves
 a 55-DOF walk not started from its own gait (``--starts cold``) directly, without the held
 arms of ``walk.solve_arms_held_first``; ``held-at-own-price`` holds them at the config's own
-arm weights instead of ``walk.HELD_ARM_PRICE`` (docs/walking.md, Initial guess).
+arm weights instead of ``walk.HELD_ARM_PRICE`` (docs/walking.md, Initial guess);
+``kinematic-scales`` builds a library start's NLP scaled from the task's kinematic guess, as a
+sweep's point is (``predyn.studies.point``), without the entry's multipliers: the objective's
+weights follow the scales, so that NLP has another optimum (docs/walking.md, Speed).
 
 Ratios against a reference of the same run: ``library`` / ``cold`` and ``+mult`` / ``-mult``
 (iterations and wall). Prints a table and, last, one JSON line with every figure.
@@ -210,7 +213,8 @@ def child(spec: dict) -> dict:
 
 #: ``--probe`` names (docs/walking.md, Speed: tried and not kept)
 PROBES = ("degenerate-hessian", "stretched-multipliers", "fine-multipliers", "free-anchors",
-          "distal-stiffness", "expand", "casadi-jacobian", "unheld-arms", "held-at-own-price")
+          "distal-stiffness", "expand", "casadi-jacobian", "unheld-arms", "held-at-own-price",
+          "kinematic-scales")
 #: ``distal-stiffness``'s DOF: the nearly flat directions of the reduced Hessian at the
 #: library entry (``scripts/curvature_walk.py --at library``): forearm, wrist and head,
 #: which have damping only
@@ -331,6 +335,14 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
         from predyn.tasks.walk import run as walk_run
 
         walk_run.HELD_ARM_PRICE = 0.0  # the held solve keeps the config's arm weights
+    elif name == "kinematic-scales":
+        from predyn.tasks.walk import run as walk_run
+
+        # a library start scaled as a sweep's point is (predyn.studies.point: the problem's
+        # default guess), so its NLP is another than the entry's: the entry's multipliers
+        # do not belong to it
+        gait_library.library_scale_guess = lambda pred, gait: walk_run.kinematic_guess(pred)
+        gait_library.library_multipliers = lambda gait: None
     elif name in ("expand", "casadi-jacobian"):
         plain_solve = solver_cls.solve
         expand = name == "expand"

@@ -68,3 +68,21 @@ def test_the_arm_hold_probes_take_the_hold_or_its_price_away(tmp_path, monkeypat
     assert walk_run.solve_arms_held_first(SimpleNamespace(study=study), "guess", None,
                                           None) == "step"
     assert solves == ["guess"]
+
+
+def test_the_kinematic_scales_probe_scales_a_library_start_from_the_task_s_own_guess(
+        monkeypatch) -> None:
+    """--probe kinematic-scales: a library start's NLP is scaled from the task's kinematic
+    guess, and the entry's multipliers (of the entry's NLP) are not passed."""
+    from types import SimpleNamespace
+
+    from predyn.tasks.walk import library as gait_library
+    from predyn.tasks.walk import run as walk_run
+
+    for name in ("library_scale_guess", "library_multipliers"):
+        monkeypatch.setattr(gait_library, name, getattr(gait_library, name))  # restored after
+    monkeypatch.setattr(walk_run, "kinematic_guess", lambda pred: ("kinematic", pred))
+    _bench().apply_probe("kinematic-scales", None, gait_library, 0.5)
+    pred, gait = SimpleNamespace(), SimpleNamespace()
+    assert gait_library.library_scale_guess(pred, gait) == ("kinematic", pred)
+    assert gait_library.library_multipliers(gait) is None
