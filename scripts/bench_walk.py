@@ -83,7 +83,10 @@ arms of ``walk.solve_arms_held_first``; ``held-at-own-price`` holds them at the 
 arm weights instead of ``walk.HELD_ARM_PRICE`` (docs/walking.md, Initial guess);
 ``kinematic-scales`` builds a library start's NLP scaled from the task's kinematic guess, as a
 sweep's point is (``predyn.studies.point``), without the entry's multipliers: the objective's
-weights follow the scales, so that NLP has another optimum (docs/walking.md, Speed).
+weights follow the scales, so that NLP has another optimum (docs/walking.md, Speed);
+``in-order-rows`` is the previous version's choice of stance rows (each loaded set's rows
+in their order, kept when independent of those before) and ``pivot-only-rows`` the pivoted
+choice without the rows of the set before kept first (docs/walking.md, Contact and Speed).
 
 Ratios against a reference of the same run: ``library`` / ``cold`` and ``+mult`` / ``-mult``
 (iterations and wall). Prints a table and, last, one JSON line with every figure.
@@ -214,12 +217,36 @@ def child(spec: dict) -> dict:
 #: ``--probe`` names (docs/walking.md, Speed: tried and not kept)
 PROBES = ("degenerate-hessian", "stretched-multipliers", "fine-multipliers", "free-anchors",
           "distal-stiffness", "expand", "casadi-jacobian", "unheld-arms", "held-at-own-price",
-          "kinematic-scales")
+          "kinematic-scales", "in-order-rows", "pivot-only-rows")
 #: ``distal-stiffness``'s DOF: the nearly flat directions of the reduced Hessian at the
 #: library entry (``scripts/curvature_walk.py --at library``): forearm, wrist and head,
 #: which have damping only
 DISTAL_DOFS = ("elbow_pronation", "wrist_flexion", "wrist_deviation", "head_flexion",
                "head_rotation")
+
+
+def in_order_rows(J, tol: float = 1e-8, classes=None) -> list[int]:  # noqa: ANN001
+    """The previous version's stance-row choice: every row, in its order, kept when it is
+    independent of those kept before it (no pivoting, the classes' preference ignored)."""
+    import numpy as np
+
+    chosen: list[int] = []
+    scale = max(1.0, float(np.max(np.abs(J)))) if J.size else 1.0
+    for i in range(J.shape[0]):
+        if np.linalg.norm(J[i]) > tol * scale and np.linalg.matrix_rank(
+                J[[*chosen, i]], tol=tol * scale) == len(chosen) + 1:
+            chosen.append(i)
+    return chosen
+
+
+def pivot_only_rows(shipped):  # noqa: ANN001, ANN201 - element.independent_rows
+    """The pivoted choice without the rows of the set before first: ``shipped`` on the
+    normal rows, then on every horizontal row as one class."""
+    def choose(J, tol: float = 1e-8, classes=None) -> list[int]:  # noqa: ANN001
+        normal, *horizontal = classes
+        return shipped(J, tol, [normal, sorted(i for c in horizontal for i in c)])
+
+    return choose
 
 
 def casadi_jacobian(nlp):  # noqa: ANN001, ANN201 - an NLP
@@ -343,6 +370,12 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
         # do not belong to it
         gait_library.library_scale_guess = lambda pred, gait: walk_run.kinematic_guess(pred)
         gait_library.library_multipliers = lambda gait: None
+    elif name in ("in-order-rows", "pivot-only-rows"):
+        from predyn.task.contact import element
+
+        # (PointContact._independent looks the function up in its module when it runs)
+        element.independent_rows = (in_order_rows if name == "in-order-rows"
+                                    else pivot_only_rows(element.independent_rows))
     elif name in ("expand", "casadi-jacobian"):
         plain_solve = solver_cls.solve
         expand = name == "expand"

@@ -3,7 +3,7 @@
 Usage::
 
     OMP_NUM_THREADS=1 python scripts/curvature_walk.py [--config configs/walk.yaml]
-        [--at library,cold5,held31] [--top 8] [--json out.json]
+        [--at library,cold5,held31] [--top 8] [--json out.json] [--probe NAME]
 
 At an iterate (x, λ, z) of the walk's NLP (``library``: the shipped library gait with its
 multipliers, in the NLP they belong to; ``coldK``: IPOPT stopped after K iterations
@@ -28,9 +28,11 @@ most negative eigenvalue. The script computes that matrix densely, its most nega
 eigenvalues, and for each eigenvector u the contribution uᵀZᵀH_tZu of every term t (they
 add up to the eigenvalue), where the direction Zu lives (q, v, a, τ, f; which DOF; which
 point), and each term's own projected spectrum. It also lists the constraint groups by their
-largest multiplier: multipliers that grow without bound mark rows that are nearly
-dependent (``held31`` with the stance rows of an earlier version: 3.1e8 on the foot-flat
-rows, docs/walking.md, Speed).
+largest multiplier, and the stance rows so (labelled by point, contact point and axis) with
+each loaded set's least singular value where it is first loaded, at the guess and at the
+iterate: multipliers that grow without bound mark rows that are nearly dependent
+(``--at held31 --probe in-order-rows``, the previous version's stance rows: 3.1e8 on the
+heel's and the first metatarsal's fore-aft rows in foot flat; docs/walking.md, Speed).
 """
 
 from __future__ import annotations
@@ -122,6 +124,40 @@ def multiplier_report(nlp, lam_g: np.ndarray, top: int) -> str:  # noqa: ANN001
     lines = ["   largest |multiplier| by constraint group (rows above 1e4 / rows):"]
     lines += [f"     {name:26s} {big:10.3e}  {n_big:4d} / {n}"
               for big, n_big, n, name in rows[:top]]
+    return "\n".join(lines)
+
+
+def stance_report(pred, nlp, x: np.ndarray, lam_g: np.ndarray, top: int) -> str:  # noqa: ANN001
+    """The stance rows with the largest |multiplier|, labelled (``PointContact.stance_rows``:
+    point, contact point, axis, once-imposed), and per loaded set, at the point where it is
+    first loaded, the least singular value of its rows' Jacobian at the guess and at x."""
+    contact = pred.contact
+    q0, q = nlp.unpack(nlp.x0)["q"], nlp.unpack(x)["q"]
+    loaded = contact.loaded(q0.shape[1])
+    rows = contact.stance_rows(loaded, q0)
+    sl = nlp.constraint_groups["contact_stance"]
+    if len(rows) != sl.stop - sl.start:  # (the guess's q clipped to its bounds chose others)
+        return "   the stance rows' labels do not match the NLP's rows"
+    lam = np.asarray(lam_g, float).ravel()[sl]
+    frame = [p.frame for p in contact.points]
+    lines = ["   stance rows by |multiplier| (point, contact point, axis):"]
+    for k in np.argsort(-np.abs(lam))[:top]:
+        j, i, c, once = rows[k]
+        lines.append(f"     {lam[k]: .3e}  {j:3d} {frame[i]} {'xyz'[c]}"
+                     + (" (imposed once)" if once else ""))
+    lines.append("   loaded sets where first loaded: least singular value at the guess / now")
+    for group in contact.groups():
+        idx = contact.group_indices(group)
+        before: tuple[int, ...] = ()
+        for j in range(loaded.shape[1]):
+            on = tuple(i for i in idx if loaded[i, j])
+            if on and on != before:
+                kept = [(i, c) for jj, i, c, once in rows if jj == j and i in on and not once]
+                least = [np.linalg.svd(contact.stance_jacobian(kept, qq[:, j]),
+                                       compute_uv=False)[-1] for qq in (q0, q)]
+                lines.append(f"     {j:3d} {'+'.join(frame[i] for i in on)}: "
+                             f"{least[0]:.3g} / {least[1]:.3g}")
+            before = on
     return "\n".join(lines)
 
 
@@ -417,8 +453,15 @@ def main(argv: list[str] | None = None) -> int:
                     help="comma-separated iterates: library, coldK (K IPOPT iterations), heldK "
                     "(the cold walk's held stage after K iterations)")
     ap.add_argument("--top", type=int, default=8)
+    ap.add_argument("--probe", help="a bench_walk.py --probe for the NLPs built here, e.g. "
+                    "in-order-rows (the previous version's stance rows)")
     ap.add_argument("--json", type=Path)
     args = ap.parse_args(argv)
+    if args.probe:
+        sys.path.insert(0, str(ROOT / "scripts"))
+        import bench_walk
+
+        bench_walk.apply_probe(args.probe, None, None, 0.0)
     cfg = load_config(ROOT / args.config if not Path(args.config).is_absolute()
                       else Path(args.config))
     results = {}
@@ -437,6 +480,7 @@ def main(argv: list[str] | None = None) -> int:
         results[at] = res
         print(report(at, meta, res, args.top), flush=True)
         print(multiplier_report(nlp, lg, args.top), flush=True)
+        print(stance_report(pred, nlp, x, lg, args.top), flush=True)
     if args.json:
         args.json.write_text(json.dumps(results))
     print(json.dumps({k: {"negative": v["spectra"]["W+Sigma"]["negative"],

@@ -86,3 +86,21 @@ def test_the_kinematic_scales_probe_scales_a_library_start_from_the_task_s_own_g
     pred, gait = SimpleNamespace(), SimpleNamespace()
     assert gait_library.library_scale_guess(pred, gait) == ("kinematic", pred)
     assert gait_library.library_multipliers(gait) is None
+
+
+def test_the_stance_row_probes_are_the_previous_rules() -> None:
+    """--probe in-order-rows: each row in its order, kept when independent of those before
+    (the preferred class ignored); --probe pivot-only-rows: the shipped pivoting with every
+    horizontal row in one class."""
+    import numpy as np
+
+    from predyn.task.contact import independent_rows
+
+    bench = _bench()
+    # heel x, heel y, toe x (3 cm sideways), toe y (0.2 m ahead) of a foot moving in x, y, yaw
+    J = np.array([[1.0, 0, 0], [0, 1.0, 0], [1.0, 0, -0.03], [0, 1.0, 0.2]])
+    assert bench.in_order_rows(J, classes=[[], [3], [0, 1, 2]]) == [0, 1, 2]
+    pivot_only = bench.pivot_only_rows(independent_rows)
+    assert pivot_only(J, classes=[[], [2], [0, 1, 3]]) == independent_rows(J, classes=[[],
+                                                                                 [0, 1, 2, 3]])
+    assert 2 in independent_rows(J, classes=[[], [2], [0, 1, 3]])  # the preferred row kept

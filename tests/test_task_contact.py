@@ -93,8 +93,7 @@ def test_a_loaded_set_keeps_the_horizontal_rows_of_the_set_before() -> None:
     before = next((i, c) for i in forefoot for c in (0, 1) if (i, c) not in alone)
     rows = fc._independent(forefoot, q, (before,))
     assert before in rows and len(rows) == 6
-    J = np.asarray(fc._jacobian(q))
-    assert np.linalg.matrix_rank(np.array([J[3 * i + c] for i, c in rows]), tol=1e-8) == 6
+    assert np.linalg.matrix_rank(fc.stance_jacobian(rows, q), tol=1e-8) == 6
 
 
 @pytest.mark.parametrize("name", ["human55", "sagittal"])

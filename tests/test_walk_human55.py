@@ -23,6 +23,7 @@ from tests.conftest import (
     WALK55_CONFIG,
     config_data,
     human55_walk_data,
+    load_script,
     unused_free_unknowns,
     write_config,
 )
@@ -75,15 +76,29 @@ def test_nlp_is_well_posed(tmp_path: Path) -> None:
     assert nlp.info["eom_scale_flat"][ty] == pytest.approx(weight, rel=1e-6)
 
 
+@pytest.mark.parametrize("rule", ["shipped", "in order"])
 def test_stance_rows_are_as_well_conditioned_whichever_way_the_body_faces(
-        tmp_path: Path) -> None:
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, rule: str) -> None:
     # The stance rows of a loaded set are chosen once, at the guess's pose. Rows that fix a
     # flat foot's yaw through a short lever (the heel's and the first metatarsal's fore-aft
-    # rows, 3 cm apart sideways) lose rank when the foot turns out by ~10 deg, and IPOPT's
-    # multipliers on them then grew to 3e8 in the cold walk (docs/walking.md, Speed).
+    # rows, 3 cm apart sideways: the previous version's rows in their order, bench_walk's
+    # in-order-rows) lose rank when the foot turns out by ~10 deg, and IPOPT's multipliers
+    # on them then grew to 3e8 in the cold walk (docs/walking.md, Speed).
+    if rule == "in order":
+        from predyn.task.contact import element
+
+        monkeypatch.setattr(element, "independent_rows",
+                            load_script("bench_walk").in_order_rows)
     pred = _prediction(tmp_path, nodes=12)
     nlp = pred.study.transcription.transcribe(pred.problem, walk.kinematic_guess(pred))
     rows = nlp.constraint_groups["contact_stance"]
+    # the rows as the contact element labels them: one normal row per loaded point (but
+    # the last point's, the mirror's image of the first's), horizontal ones besides
+    q0 = nlp.unpack(nlp.x0)["q"]
+    loaded = pred.contact.loaded(q0.shape[1])
+    labels = pred.contact.stance_rows(loaded, q0)
+    assert len(labels) == rows.stop - rows.start
+    assert sum(c == 2 for _, _, c, _ in labels) == loaded[:, :-1].sum()
     free = np.flatnonzero(nlp.lbx < nlp.ubx)
     J = ca.Function("J", [nlp.x], [ca.jacobian(nlp.g[rows], nlp.x)])
     scale = nlp.unpack(np.ones(nlp.x0.size))["q"]
@@ -97,8 +112,11 @@ def test_stance_rows_are_as_well_conditioned_whichever_way_the_body_faces(
 
     facing = least_singular_value(0.0)
     assert facing > 0.1
-    for turn in (-20.0, -15.0, -10.0, -5.0, 5.0, 10.0, 20.0):
-        assert least_singular_value(turn) > 0.8 * facing, turn
+    worst = min(least_singular_value(t) for t in (-20.0, -15.0, -10.0, -5.0, 5.0, 10.0, 20.0))
+    if rule == "shipped":
+        assert worst > 0.8 * facing  # 0.2095 at every turn
+    else:
+        assert worst < 0.5 * facing  # 0.075 at -15 deg against 0.20 facing forward
 
 
 def test_the_arms_are_kept_outside_the_trunk(tmp_path: Path) -> None:

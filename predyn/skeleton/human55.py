@@ -367,14 +367,15 @@ HUMAN55_DOF_GROUPS: dict[str, tuple[str, ...]] = {
 }
 UNACTUATED_DOFS: tuple[str, ...] = HUMAN55_DOF_GROUPS["global"]
 
+CONTACT_FRAMES: tuple[str, ...] = tuple(f"{side}_{p}" for side in ("left", "right")
+                                        for p in ("heel", "met1", "met5", "toe"))
+
 
 def arm_below_girdle(side: str = "left") -> tuple[str, ...]:
     """The DOF of one arm below the shoulder girdle (shoulder, elbow, wrist): the arm's
     torque actuators that the walks price (the clavicles are the girdle)."""
     return tuple(dof for part in ("shoulder", "elbow", "wrist")
                  for dof in HUMAN55_DOF_GROUPS[f"{side}_{part}"])
-CONTACT_FRAMES: tuple[str, ...] = tuple(f"{side}_{p}" for side in ("left", "right")
-                                        for p in ("heel", "met1", "met5", "toe"))
 
 
 def human55_dofs(stature: float = DEFAULT_STATURE, mass: float = DEFAULT_MASS) -> list[DofSpec]:

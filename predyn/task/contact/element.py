@@ -317,53 +317,27 @@ class PointContact(ForceElement):
                                                  lower=lower, upper=upper, guess=g, scale=1.0)
 
         clearance = self.schedule.clearance_at([p.frame for p in self.points], M)
-        stand, lift, clear = [], [], []
-        selected = np.zeros((P, 2, M), dtype=bool)
+        lift, clear = [], []
         for group in self.groups():
             idx = self.group_indices(group)
-            cache: dict[tuple, list[tuple[int, int]]] = {}
-            kept: tuple[tuple[int, int], ...] = ()  # the rows of the set loaded just before
             for j in range(M):
-                on = tuple(i for i in idx if loaded[i, j])
-                last = ends is not None and j == M - 1
+                if ends is not None and j == M - 1:
+                    continue  # (the last point is loaded as its image at the first)
+                on = any(loaded[i, j] for i in idx)
                 for i in idx:
-                    if not loaded[i, j] and not last:
+                    if not loaded[i, j]:
                         if not on and clearance[i, j] and self.clearance > 0:
                             clear.append(self._above(x, j * P + i))
                         else:
                             lift.append(self._above(x, j * P + i))
-                if not on:
-                    kept = ()
-                    continue
-                # a horizontal row the set before imposed stays, where it still can: a row
-                # dropped when the set changes would be tied to its anchor once more, and
-                # that row all but repeats the rows that keep the rest of the foot still
-                prefer = tuple((i, c) for i, c in kept if c != 2 and i in on)
-                if (on, prefer) not in cache:
-                    cache[on, prefer] = self._independent(on, q_guess[:, j], prefer)
-                kept = tuple(cache[on, prefer])
-                for i, c in cache[on, prefer]:
-                    if last and c == 2:
-                        continue
-                    col = j * P + i
-                    if c == 2:
-                        # the surface under the run's anchor: one tread for the whole run
-                        run = int(run_of[i, j])
-                        stand.append(self._stance_height(x, col, anchor_guess[i, run]))
-                    else:
-                        stand.append(x[c, col] - anchor[i, int(run_of[i, j])][c])
-                        selected[i, c, j] = True
-        # A horizontal row dropped as dependent during part of a run still has to meet the
-        # run's anchor: imposed once, at the first point of each such part (independent there
-        # because of its anchor), it ties the point to the anchor for the whole part.
-        for i in range(P):
-            for c in (0, 1):
-                if not self._moves[3 * i + c]:
-                    continue
-                gap = loaded[i] & ~selected[i, c]
-                starts = np.flatnonzero(gap & ~np.concatenate([[False], gap[:-1]]))
-                for j in starts:
-                    stand.append(x[c, j * P + i] - anchor[i, int(run_of[i, j])][c])
+        stand = []
+        for j, i, c, _ in self.stance_rows(loaded, q_guess):
+            run = int(run_of[i, j])
+            if c == 2:
+                # the surface under the run's anchor: one tread for the whole run
+                stand.append(self._stance_height(x, j * P + i, anchor_guess[i, run]))
+            else:
+                stand.append(x[c, j * P + i] - anchor[i, run][c])
         if stand:
             traj.add_constraint("contact_stance", ca.vertcat(*stand) / POSITION_SCALE,
                                 lower=0.0, upper=0.0)
@@ -392,6 +366,55 @@ class PointContact(ForceElement):
         if rows:
             traj.add_constraint("friction_cone", ca.horzcat(*rows) / self.weight,
                                 lower=0.0, upper=np.inf)
+
+    def stance_rows(self, loaded: np.ndarray,
+                    q_guess: np.ndarray) -> list[tuple[int, int, int, bool]]:
+        """The stance rows :meth:`impose` writes, in its order: (collocation point j, contact
+        point i, axis c: 0/1 horizontal, 2 normal, once), for the (P, M) ``loaded`` pattern
+        and the guess's (nq, M) poses ``q_guess``.
+
+        Per loaded set the independent rows of :meth:`_independent`, chosen at the pose
+        where the set is first loaded, those the set loaded just before imposed first. A
+        horizontal row dropped as dependent during part of a run still has to meet the
+        run's anchor: imposed once (``once``), at the first point of each such part
+        (independent there because of its anchor), it ties the point to the anchor for the
+        whole part. Under a cyclic end the last point's normal rows repeat the first's and
+        are left out.
+        """
+        P, M = loaded.shape
+        last = M - 1 if self.end_map() is not None else None
+        rows: list[tuple[int, int, int, bool]] = []
+        selected = np.zeros((P, 2, M), dtype=bool)
+        for group in self.groups():
+            idx = self.group_indices(group)
+            cache: dict[tuple, list[tuple[int, int]]] = {}
+            kept: tuple[tuple[int, int], ...] = ()  # the rows of the set loaded just before
+            for j in range(M):
+                on = tuple(i for i in idx if loaded[i, j])
+                if not on:
+                    kept = ()
+                    continue
+                # a horizontal row the set before imposed stays, where it still can: a row
+                # dropped when the set changes would be tied to its anchor once more, and
+                # that row all but repeats the rows that keep the rest of the foot still
+                prefer = tuple((i, c) for i, c in kept if c != 2 and i in on)
+                if (on, prefer) not in cache:
+                    cache[on, prefer] = self._independent(on, q_guess[:, j], prefer)
+                kept = tuple(cache[on, prefer])
+                for i, c in kept:
+                    if c == 2 and j == last:
+                        continue
+                    rows.append((j, i, c, False))
+                    if c != 2:
+                        selected[i, c, j] = True
+        for i in range(P):
+            for c in (0, 1):
+                if not self._moves[3 * i + c]:
+                    continue
+                gap = loaded[i] & ~selected[i, c]
+                starts = np.flatnonzero(gap & ~np.concatenate([[False], gap[:-1]]))
+                rows += [(int(j), i, c, True) for j in starts]
+        return rows
 
     def _stance_height(self, x: ca.MX, col: int, anchor_guess: np.ndarray) -> ca.MX:
         """z_p - h of a loaded point (m), h the ground's stance height for a run whose anchor
@@ -423,28 +446,28 @@ class PointContact(ForceElement):
                      prefer: tuple[tuple[int, int], ...] = ()) -> list[tuple[int, int]]:
         """Independent stance rows (point, axis 0/1/2) of a loaded set: normal rows first.
 
-        Chosen on the position Jacobians at the stance pose q (the guess where the set is
-        first loaded): every independent normal row, then the horizontal rows of ``prefer``
-        (those the set loaded before imposed), then the other horizontal rows, each class
-        pivoted for the best-conditioned set (:func:`independent_rows`). The normal row of
-        a point is d(z - h)/dq, with the loaded surface's slope (dh/dx, dh/dy) = (-n_x /
-        n_z, -n_y / n_z) from its one normal n.
+        Chosen on the rows' Jacobians at the stance pose q (the guess where the set is first
+        loaded, :meth:`stance_jacobian`): every independent normal row, then the horizontal
+        rows of ``prefer`` (those the set loaded before imposed), then the other horizontal
+        rows, each class pivoted for the best-conditioned set (:func:`independent_rows`).
         """
-        J = np.asarray(self._jacobian(q))
-        n = self.R[:, 2]
-        slope = (-n[0] / n[2], -n[1] / n[2])
         cand = [(i, 2) for i in on] + [(i, c) for i in on for c in (0, 1)]
-        rows = []
-        for i, c in cand:
-            row = J[3 * i + c]
-            if c == 2:
-                row = row - slope[0] * J[3 * i] - slope[1] * J[3 * i + 1]
-            rows.append(row)
         normal = list(range(len(on)))
         first = [k for k in range(len(on), len(cand)) if cand[k] in prefer]
         rest = [k for k in range(len(on), len(cand)) if cand[k] not in prefer]
-        return [cand[k] for k in independent_rows(np.array(rows),
+        return [cand[k] for k in independent_rows(self.stance_jacobian(cand, q),
                                                    classes=[normal, first, rest])]
+
+    def stance_jacobian(self, rows: Sequence[tuple[int, int]], q: np.ndarray) -> np.ndarray:
+        """d(row)/dq at the pose q (nq,) of stance rows (point i, axis c: 0/1 horizontal, 2
+        normal), one per line (m per unit of q). A normal row is d(z - h)/dq, with the loaded
+        surface's slope (dh/dx, dh/dy) = (-n_x / n_z, -n_y / n_z) from its one normal n."""
+        J = np.asarray(self._jacobian(q))
+        n = self.R[:, 2]
+        slope = (-n[0] / n[2], -n[1] / n[2])
+        return np.array([J[3 * i + c] if c != 2 else
+                         J[3 * i + 2] - slope[0] * J[3 * i] - slope[1] * J[3 * i + 1]
+                         for i, c in rows])
 
     # -- numeric views ---------------------------------------------------------------------
     def positions_at(self, q: np.ndarray) -> np.ndarray:

@@ -795,8 +795,8 @@ ARMS_HELD = {"left_shoulder_abduction": (-10.0, 30.0), "left_elbow_flexion": (0.
 #: :func:`solve_arms_held_first`: the arms priced dear there keep still while the legs and
 #: trunk find their gait. Measured (docs/walking.md, Initial guess) on ``configs/walk.yaml
 #: --cold``, whose arms are priced per N m (153-426 at shoulder and elbow): held at those
-#: prices 289 + 84 iterations, 421 s, to 0.2336 s; held at 1000, 146 + 34 iterations, 209 s,
-#: to the walk the library's entry was then found from (0.1680 s in its own NLP).
+#: prices 41 + 20 iterations, 41 s, to 0.17346 s with the pelvis turning 50 deg; held at
+#: 1000, 42 + 28 iterations, 48 s, to 0.16797 s in its own NLP (27/33 within 2 SD).
 HELD_ARM_PRICE = 1000.0
 
 
@@ -829,14 +829,11 @@ def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa
 
     From such a start the 55-DOF iterates fling the arms and end in a poor optimum.
     Measured (docs/walking.md, Initial guess) on ``configs/walk.yaml --cold``, the arms at
-    rest: under the previous measure (the arms priced 1000 per DOF) 446 iterations to 1.216
-    s with the arms abducted to 86° and the feet 0.75 m apart, held 146 + 36 to 0.2069 s; at
-    0.9 m/s (no library match; the entry's arms lent) 271 iterations, 281 s, to 0.566 s, held
-    66 + 38, 84 s, to 0.166 s. Under the shipped measure (the arms priced per N m, 153-426
-    at shoulder and elbow) 153 iterations to 3.43 s unheld, 289 + 84 to 0.2336 s held at
-    those prices, 146 + 34 to 0.1680 s held at 1000. Nothing of the hold stays in the
-    problem. A held solve that does not converge is not a start: the walk is then solved
-    from the guess directly.
+    rest: unheld 198 iterations to 0.26147 s, the arms abducted to 93° and the feet 0.40 m
+    apart; held at :data:`HELD_ARM_PRICE`, then released, 42 + 28 iterations to 0.16797 s
+    (at 0.9 m/s, no library match, the entry's arms lent: 54 + 29). Nothing of the hold
+    stays in the problem. A held solve that does not converge is not a start: the walk is
+    then solved from the guess directly.
     """
     held = build(arms_held_config(pred.config, both_sides=pred.is_stride), out, log=log)
     held.study.name = f"{pred.study.name or 'walk'}, the arms held"
@@ -876,15 +873,15 @@ def solve_from(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001 - 
         if log is not None:
             print(f"[stage] a {STAIR_FIRST_RISE:g} m stair first, then {g.rise:g} m", file=log)
         first = low_pred.study.solve(ground_start(low_pred, guess))
-        low = f"a {STAIR_FIRST_RISE:g} m stair"
+        stage = f"a {STAIR_FIRST_RISE:g} m stair"
         if first.converged:
             return with_earlier(pred.study.solve(ground_start(pred, first.resampled_guess(
-                pred.horizon_time)), keep_failed=out, warm_start=True), first, low)
+                pred.horizon_time)), keep_failed=out, warm_start=True), first, stage)
         if log is not None:
             print("[stage] the low stair did not converge; solving the stair directly",
                   file=log)
         return with_earlier(pred.study.solve(ground_start(pred, guess), keep_failed=out),
-                            first, low)
+                            first, stage)
     return pred.study.solve(ground_start(pred, guess), keep_failed=out)
 
 
