@@ -104,9 +104,16 @@ from predyn.transcription.hermite_simpson import interpolate_quadratic
 #: from a maximum weighted matching before the analysis (``mumps_permuting_scaling`` 0,
 #: MUMPS's ICNTL(6), instead of IPOPT's 7): measured, each factorization takes ~30 % less
 #: time (55-DOF walk 0.40 -> 0.28 s, the sagittal walk at 50 intervals 0.039 -> 0.029 s)
-#: with no more factorizations per iteration (docs/walking.md, Speed).
+#: with no more factorizations per iteration (docs/walking.md, Speed). The first Hessian
+#: perturbation δ_w of a solve 1e-8 instead of IPOPT's 1e-4, which assumes curvature of
+#: order one: the scaled walk's reduced Hessian lacks ~1e-7 along its flattest directions
+#: (the pelvis's yaw, the upper spine, the head; scripts/curvature_walk.py), so 1e-4 froze
+#: those directions for the first iterations, IPOPT lowering δ_w by only a third per
+#: iteration after it (measured over five nearby tasks and the cold walk: 70 against 87
+#: and 98 against 104 iterations; docs/walking.md, Speed).
 WALK_IPOPT_OPTIONS: dict[str, object] = {"mumps_pivot_order": 5, "mumps_pivtol": 1e-4,
-                                         "mumps_permuting_scaling": 0}
+                                         "mumps_permuting_scaling": 0,
+                                         "first_hessian_perturbation": 1e-8}
 
 
 @dataclass
@@ -692,8 +699,8 @@ def solve_from_library(pred: WalkPrediction, gait: gait_library.LibraryGait,
     pred.study.name = f"{pred.skeleton.nv}-DOF model from {gait.folder.name}"
     same_nlp = gait.same_nlp(pred)
     # the entry's multipliers for a task of its NLP and measure, nearby ones too: 1.4 m/s
-    # with them 24 iterations, 24 s; without, IPOPT stalled at the optimum and restarted (60
-    # iterations, 109 s; docs/walking.md, Speed)
+    # with them 6 iterations, ~9 s; the policy measured over five nearby tasks, with them
+    # 81 s in all against 83 s without (docs/walking.md, Speed)
     lam = (gait_library.library_multipliers(gait)
            if multipliers and gait.multipliers_apply(pred) else None)
     scales = gait_library.library_scale_guess(pred, gait) if same_nlp else None
