@@ -86,7 +86,11 @@ sweep's point is (``predyn.studies.point``), without the entry's multipliers: th
 weights follow the scales, so that NLP has another optimum (docs/walking.md, Speed);
 ``in-order-rows`` is the previous version's choice of stance rows (each loaded set's rows
 in their order, kept when independent of those before) and ``pivot-only-rows`` the pivoted
-choice without the rows of the set before kept first (docs/walking.md, Contact and Speed).
+choice without the rows of the set before kept first (docs/walking.md, Contact and Speed);
+``held-coarse=N`` ends a cold run's N-interval coarse mesh of a refinement at its held
+solve (the arms held, ``walk.solve_arms_held_first``), so that the fine mesh's solve
+releases the arms (``--set transcription.nodes=24 --set transcription.first_nodes=12
+--probe held-coarse=12``; docs/walking.md, Speed).
 
 Ratios against a reference of the same run: ``library`` / ``cold`` and ``+mult`` / ``-mult``
 (iterations and wall). Prints a table and, last, one JSON line with every figure.
@@ -217,7 +221,7 @@ def child(spec: dict) -> dict:
 #: ``--probe`` names (docs/walking.md, Speed: tried and not kept)
 PROBES = ("degenerate-hessian", "stretched-multipliers", "fine-multipliers", "free-anchors",
           "distal-stiffness", "expand", "casadi-jacobian", "unheld-arms", "held-at-own-price",
-          "kinematic-scales", "in-order-rows", "pivot-only-rows")
+          "kinematic-scales", "in-order-rows", "pivot-only-rows", "held-coarse")
 #: ``distal-stiffness``'s DOF: the nearly flat directions of the reduced Hessian at the
 #: library entry (``scripts/curvature_walk.py --at library``): forearm, wrist and head,
 #: which have damping only
@@ -358,6 +362,22 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
             return pred.study.solve(walk_run.ground_start(pred, guess), keep_failed=out)
 
         walk_run.solve_arms_held_first = unheld  # (solve_from looks it up when it runs)
+    elif name == "held-coarse":
+        from predyn.tasks.walk import run as walk_run
+
+        plain_held_first = walk_run.solve_arms_held_first
+        coarse_nodes = int(value or 12)
+
+        def held_only(pred, guess, out, log):  # noqa: ANN001, ANN202
+            # on the coarse mesh of a refinement the held solve alone: the fine mesh's
+            # solve releases the arms
+            if pred.config.transcription.nodes != coarse_nodes:
+                return plain_held_first(pred, guess, out, log)
+            held = walk_run.build(walk_run.arms_held_config(pred.config), out, log=log)
+            held.study.name = f"{pred.study.name or 'walk'}, the arms held"
+            return held.study.solve(walk_run.ground_start(held, guess))
+
+        walk_run.solve_arms_held_first = held_only
     elif name == "held-at-own-price":
         from predyn.tasks.walk import run as walk_run
 

@@ -70,6 +70,40 @@ def test_the_arm_hold_probes_take_the_hold_or_its_price_away(tmp_path, monkeypat
     assert solves == ["guess"]
 
 
+def test_the_held_coarse_probe_ends_only_the_coarse_mesh_at_its_held_solve(monkeypatch) -> None:
+    """--probe held-coarse=N: a walk on N intervals returns its held solve, the arms held;
+    a walk on any other mesh is solved by the shipped held-then-released stages."""
+    from types import SimpleNamespace
+
+    from predyn.tasks.walk import run as walk_run
+
+    for name in ("solve_arms_held_first", "build", "arms_held_config", "ground_start"):
+        monkeypatch.setattr(walk_run, name, getattr(walk_run, name))  # restored afterwards
+    monkeypatch.setattr(walk_run, "solve_arms_held_first",
+                        lambda pred, guess, out, log: "held, then released")
+    monkeypatch.setattr(walk_run, "arms_held_config", lambda cfg: ("held", cfg))
+    monkeypatch.setattr(walk_run, "ground_start", lambda pred, guess: guess)
+    built: list[object] = []
+
+    def build(cfg, out, log=None):  # noqa: ANN001, ANN202
+        built.append(cfg)
+        return SimpleNamespace(study=SimpleNamespace(name=None, solve=lambda g: ("held", g)))
+
+    monkeypatch.setattr(walk_run, "build", build)
+    _bench().apply_probe("held-coarse=12", None, None, 0.5)
+
+    def pred(nodes: int):  # noqa: ANN202
+        cfg = SimpleNamespace(transcription=SimpleNamespace(nodes=nodes))
+        return SimpleNamespace(config=cfg, study=SimpleNamespace(name="walk"))
+
+    coarse = pred(12)
+    assert walk_run.solve_arms_held_first(coarse, "guess", None, None) == ("held", "guess")
+    assert built == [("held", coarse.config)]
+    assert walk_run.solve_arms_held_first(pred(24), "guess", None, None) == (
+        "held, then released")
+    assert len(built) == 1
+
+
 def test_the_kinematic_scales_probe_scales_a_library_start_from_the_task_s_own_guess(
         monkeypatch) -> None:
     """--probe kinematic-scales: a library start's NLP is scaled from the task's kinematic
