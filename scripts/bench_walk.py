@@ -393,7 +393,7 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
     elif name in ("in-order-rows", "pivot-only-rows"):
         from predyn.task.contact import element
 
-        # (PointContact._independent looks the function up in its module when it runs)
+        # (PointContact.loaded_set_rows looks the function up in its module when it runs)
         element.independent_rows = (in_order_rows if name == "in-order-rows"
                                     else pivot_only_rows(element.independent_rows))
     elif name in ("expand", "casadi-jacobian"):

@@ -88,10 +88,10 @@ def test_a_loaded_set_keeps_the_horizontal_rows_of_the_set_before() -> None:
     q[sk.dof_names.index("pelvis_rotation")] = np.radians(15.0)
     index = {p.frame: i for i, p in enumerate(POINTS)}
     forefoot = tuple(index[f"right_{n}"] for n in ("met1", "met5", "toe"))
-    alone = fc._independent(forefoot, q)
+    alone = fc.loaded_set_rows(forefoot, q)
     assert len(alone) == 6 and [c for _, c in alone].count(2) == 3
     before = next((i, c) for i in forefoot for c in (0, 1) if (i, c) not in alone)
-    rows = fc._independent(forefoot, q, (before,))
+    rows = fc.loaded_set_rows(forefoot, q, (before,))
     assert before in rows and len(rows) == 6
     assert np.linalg.matrix_rank(fc.stance_jacobian(rows, q), tol=1e-8) == 6
 

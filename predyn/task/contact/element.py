@@ -373,7 +373,7 @@ class PointContact(ForceElement):
         point i, axis c: 0/1 horizontal, 2 normal, once), for the (P, M) ``loaded`` pattern
         and the guess's (nq, M) poses ``q_guess``.
 
-        Per loaded set the independent rows of :meth:`_independent`, chosen at the pose
+        Per loaded set the independent rows of :meth:`loaded_set_rows`, chosen at the pose
         where the set is first loaded, those the set loaded just before imposed first. A
         horizontal row dropped as dependent during part of a run still has to meet the
         run's anchor: imposed once (``once``), at the first point of each such part
@@ -399,7 +399,7 @@ class PointContact(ForceElement):
                 # that row all but repeats the rows that keep the rest of the foot still
                 prefer = tuple((i, c) for i, c in kept if c != 2 and i in on)
                 if (on, prefer) not in cache:
-                    cache[on, prefer] = self._independent(on, q_guess[:, j], prefer)
+                    cache[on, prefer] = self.loaded_set_rows(on, q_guess[:, j], prefer)
                 kept = tuple(cache[on, prefer])
                 for i, c in kept:
                     if c == 2 and j == last:
@@ -442,8 +442,8 @@ class PointContact(ForceElement):
         traj.add_constraint("foot_distance", ca.vertcat(*rows) / POSITION_SCALE,
                             lower=sep.distance / POSITION_SCALE, upper=np.inf)
 
-    def _independent(self, on: tuple[int, ...], q: np.ndarray,
-                     prefer: tuple[tuple[int, int], ...] = ()) -> list[tuple[int, int]]:
+    def loaded_set_rows(self, on: tuple[int, ...], q: np.ndarray,
+                        prefer: tuple[tuple[int, int], ...] = ()) -> list[tuple[int, int]]:
         """Independent stance rows (point, axis 0/1/2) of a loaded set: normal rows first.
 
         Chosen on the rows' Jacobians at the stance pose q (the guess where the set is first
