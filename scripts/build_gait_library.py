@@ -56,7 +56,7 @@ import numpy as np
 
 from predyn.config import load_config
 from predyn.config.loader import config_from_data, read_yaml
-from predyn.solution import Solution
+from predyn.solution import Solution, copy_solution
 from predyn.tasks.walk import run as walk
 from predyn.tasks.walk.library import LIBRARY, MULTIPLIERS, SCALES, entries
 from predyn.tasks.walk.run import STAIR_FIRST_RISE
@@ -177,16 +177,14 @@ def polish(name: str, config: Path, dest: Path) -> dict[str, object]:
         if step.converged and step.multipliers is not None and not rose:
             # the polish's start gave its NLP's scales: kept beside, so that a walk started
             # from the entry builds the very NLP the multipliers belong to
-            scales = Path(tmp) / SCALES
-            scales.mkdir()
-            shutil.copy2(dest / "solution.npz", scales / "solution.npz")
-            shutil.copy2(dest / "summary.json", scales / "summary.json")
-            for f in ("solution.npz", "summary.json"):
-                shutil.copy2(out / f, dest / f)
+            # (copy_solution: the model path relative to the entry's folder, not to the
+            # temporary one it was solved in)
+            scales = copy_solution(dest, Path(tmp) / SCALES)
+            copy_solution(out, dest)
             np.savez(dest / MULTIPLIERS, **step.multipliers)
             if (dest / SCALES).exists():
                 shutil.rmtree(dest / SCALES)
-            shutil.copytree(scales, dest / SCALES)
+            copy_solution(scales, dest / SCALES)
     return row
 
 
@@ -263,9 +261,7 @@ def main(argv: list[str] | None = None) -> int:
             best, (objective, out) = min(runs.items(), key=lambda kv: kv[1][0])
             if dest.exists():
                 shutil.rmtree(dest)
-            dest.mkdir(parents=True)
-            for f in ("solution.npz", "summary.json"):
-                shutil.copy2(out / f, dest / f)
+            copy_solution(out, dest)
             print(f"{name}: kept the {best} solve (objective {objective:.4f})")
         rows.append(polish(name, config, dest))
     print(json.dumps({"library": rows}))

@@ -1,17 +1,18 @@
 """Solution files: a corrupt solution.npz is an InputError naming the file; sample refuses to
-extrapolate; a model inside the folder is found after the folder moves."""
+extrapolate; a model inside the folder is found after the folder moves, and after a copy."""
 
 from __future__ import annotations
 
 import io
 import json
+import shutil
 import zipfile
 
 import numpy as np
 import pytest
 
 from predyn.errors import InputError
-from predyn.solution import Solution
+from predyn.solution import Solution, copy_solution
 from tests.conftest import MODELS
 
 
@@ -104,3 +105,31 @@ def test_a_model_in_the_folder_is_found_after_a_move(tmp_path):
     assert Solution.load(moved).model_path == str(moved / "pendulum.urdf")
     assert Solution.load(moved / "cycle").model_path == str(moved / "pendulum.urdf")
     assert Solution.load(moved).model_path != str(model)
+
+
+def test_a_copied_solution_finds_its_model_from_where_it_was_copied_to(tmp_path):
+    """A solution saved in one folder and copied into another at another depth names its
+    model relative to the copy: the tree moved (the old paths gone), the copy still finds
+    the model; a plain file copy would name a path relative to the folder it came from."""
+    tree = tmp_path / "tree"
+    (tree / "models").mkdir(parents=True)
+    model = tree / "models" / "pendulum.urdf"
+    model.write_text((MODELS / "pendulum.urdf").read_text())
+    _solution(str(model)).save(tree / "solved" / "in" / "here")
+    copy_solution(tree / "solved" / "in" / "here", tree / "lib" / "entry")
+    copy_solution(tree / "lib" / "entry", tree / "lib" / "entry")  # in place: the same
+    shutil.copytree(tree / "solved" / "in" / "here", tree / "plain")  # the files as written
+    moved = tree.rename(tmp_path / "moved")
+    found = Solution.load(moved / "lib" / "entry")
+    assert found.model_path == str(moved / "models" / "pendulum.urdf")
+    assert Solution.load(moved / "plain").model_path == str(model)  # gone with the move
+    np.testing.assert_array_equal(found.q, _solution().q)
+    assert json.loads((moved / "lib" / "entry" / "summary.json").read_text())["converged"]
+
+
+def test_a_copy_of_a_corrupt_solution_is_an_input_error(tmp_path):
+    (tmp_path / "bad").mkdir()
+    (tmp_path / "bad" / "solution.npz").write_bytes(b"not a zip")
+    with pytest.raises(InputError, match="solution.npz"):
+        copy_solution(tmp_path / "bad", tmp_path / "copy")
+    assert not (tmp_path / "copy" / "solution.npz").exists()

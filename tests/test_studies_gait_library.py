@@ -125,6 +125,23 @@ def test_the_shipped_configs_find_their_shipped_entries() -> None:
         assert gait_library.nearest(pred).folder.name == entry, speed
 
 
+def test_the_shipped_entries_name_their_model_relative_to_their_own_folder() -> None:
+    """Every shipped entry (and the solution its scales come from) finds the checkout's own
+    models/human55.urdf from where it lies, not by the path of the machine that made it."""
+    import json
+
+    import numpy as np
+
+    root = Path(__file__).resolve().parents[1]
+    folders = [f for e in gait_library.entries() for f in (e.folder, e.folder / "scales")
+               if (f / "solution.npz").is_file()]
+    assert len(folders) >= 3
+    for folder in folders:
+        with np.load(folder / "solution.npz") as data:
+            meta = json.loads(str(data["metadata"]))
+        assert (folder / meta["model_relpath"]).resolve() == root / "models" / "human55.urdf"
+
+
 def test_an_entry_s_multipliers_apply_only_under_its_own_measure(library,
                                                                  tmp_path: Path) -> None:
     """Its multipliers go to tasks of its NLP (its own, a nearby speed), not to the same task

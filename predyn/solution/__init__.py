@@ -1,5 +1,11 @@
 """Predicted motions as data: arrays, metadata, files."""
 
-from predyn.solution.solution import SOLUTION_FILE, SUMMARY_FILE, Solution, read_summary
+from predyn.solution.solution import (
+    SOLUTION_FILE,
+    SUMMARY_FILE,
+    Solution,
+    copy_solution,
+    read_summary,
+)
 
-__all__ = ["SOLUTION_FILE", "SUMMARY_FILE", "Solution", "read_summary"]
+__all__ = ["SOLUTION_FILE", "SUMMARY_FILE", "Solution", "copy_solution", "read_summary"]

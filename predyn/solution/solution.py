@@ -48,6 +48,39 @@ def read_summary(folder: str | Path) -> dict[str, object]:
     return data
 
 
+def copy_solution(src: str | Path, dest: str | Path) -> Path:
+    """Copy a solution folder's ``solution.npz`` and ``summary.json`` from ``src`` into
+    ``dest`` (may be ``src``), the model's path relative to ``dest`` made again.
+
+    A copied ``solution.npz`` keeps the model path relative to the folder it was saved in,
+    which from another folder names nothing (the library's entries, solved in a temporary
+    folder: the model was then found only by the absolute path of the machine that made
+    them). The arrays are written as read; each file is written whole or not at all.
+    """
+    src, dest = Path(src), Path(dest)
+    path = src / SOLUTION_FILE
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {k: np.array(data[k]) for k in data.files}
+        meta = json.loads(str(arrays.pop("metadata")))
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile, zlib.error) as exc:
+        raise InputError(f"not a readable {SOLUTION_FILE} ({_first_line(exc)})",
+                         file=str(path)) from None
+    dest.mkdir(parents=True, exist_ok=True)
+    model = _model_path(meta, src)
+    meta.pop("model_relpath", None)
+    if model:
+        meta["model_path"] = model
+        meta["model_relpath"] = os.path.relpath(model, dest.resolve())
+    text = json.dumps(meta, default=_json_default)
+    atomic_write(dest / SOLUTION_FILE,
+                 lambda fh: np.savez(fh, metadata=np.array(text), **arrays), mode="wb")
+    summary = src / SUMMARY_FILE
+    if summary.is_file() and summary.resolve() != (dest / SUMMARY_FILE).resolve():
+        atomic_write_text(dest / SUMMARY_FILE, summary.read_text(encoding="utf-8"))
+    return dest
+
+
 @dataclass
 class Solution:
     """Trajectories at the 2N+1 collocation points of [0, T] (SI units, radians).
