@@ -700,7 +700,8 @@ def solve_from_library(pred: WalkPrediction, gait: gait_library.LibraryGait,
     same_nlp = gait.same_nlp(pred)
     # the entry's multipliers for a task of its NLP and measure, nearby ones too: 1.4 m/s
     # with them 6 iterations, ~9 s; the policy measured over five nearby tasks, with them
-    # 81 s in all against 83 s without (docs/walking.md, Speed)
+    # 81 s in all against 83 s without (IPOPT's first perturbation then; docs/walking.md,
+    # Speed)
     lam = (gait_library.library_multipliers(gait)
            if multipliers and gait.multipliers_apply(pred) else None)
     scales = gait_library.library_scale_guess(pred, gait) if same_nlp else None
