@@ -3,7 +3,7 @@
 Usage::
 
     OMP_NUM_THREADS=1 python scripts/bench_walk.py [--configs configs/walk.yaml ...]
-        [--meshes default,2x,50] [--starts cold,library,multipliers] [--nearby-speed 1.4]
+        [--meshes default,2x,50] [--starts cold,library,multipliers,suite] [--nearby-speed 1.4]
         [--max-iter N] [--timeout S] [--ipopt NAME=VALUE ...] [--set KEY=VALUE ...]
         [--probe NAME[=VALUE]] [--repeat N] [--reference KEY=VALUE ...] [--keep DIR]
         [--no-log]
@@ -22,6 +22,11 @@ Each run is a fresh process (``--child``), one at a time. Per config, mesh and s
   the library gait, scaled from the entry's ``scales/``, twice: with the entry's multipliers
   (``+mult``) and without them (``-mult``), the second being the reference of the first
   (``--starts +mult`` or ``-mult``: only one of them);
+* ``suite``: the nearby tasks of ``NEARBY_SUITE`` (1.2, 1.4 and 1.5 m/s, the subject's mass
+  82.5 kg, its stature 1.6 m), each from the library gait with the entry's multipliers, and
+  their totals (iterations and factorizations of every solve, process wall): the solver's
+  path through the walk's flat valley is chaotic, so an option is judged over a suite, not
+  by one task (docs/walking.md, Speed);
 
 a start the config has no library entry for is reported as not run. Meshes: ``default``
 (the config's intervals), ``2x`` (twice as many) or a number of intervals.
@@ -116,7 +121,13 @@ sys.path.insert(0, str(ROOT))
 
 import yaml  # noqa: E402
 
-STARTS = ("cold", "library", "multipliers", "+mult", "-mult")
+STARTS = ("cold", "library", "multipliers", "+mult", "-mult", "suite")
+#: ``--starts suite``: (label, speed in m/s or None for the config's, config keys) of each
+#: nearby task, started from the library with the entry's multipliers
+NEARBY_SUITE: tuple[tuple[str, float | None, dict[str, object]], ...] = (
+    ("1.2 m/s", 1.2, {}), ("1.4 m/s", 1.4, {}), ("1.5 m/s", 1.5, {}),
+    ("mass 82.5 kg", None, {"subject.mass": 82.5}),
+    ("stature 1.6 m", None, {"subject.stature": 1.6}))
 
 
 def mesh_nodes(token: str, default: int) -> int:
@@ -464,6 +475,7 @@ def table(rows: list[dict]) -> str:
             f"{_f(r.get('s_per_factorization'), '.3f'):>7s} "
             f"{_f(r.get('function_wall_s'), '.2f'):>6s} {_f(r.get('solve_s'), '.1f'):>8s} "
             f"{_f(r.get('process_wall_s'), '.1f'):>7s} {_f(r.get('peak_rss_mb'), '.0f'):>7s}  "
+            + (f"[{r['task']}] " if r.get("task") else "")
             + (r["not_run"] if "not_run" in r else
                f"{r.get('status')} obj {r.get('objective', float('nan')):.5g}"
                + (" (compiled derivatives)" if r.get("compiled_derivatives") else "")
@@ -484,7 +496,7 @@ def _ratio(r: dict, base: dict, reference: str) -> dict:
         return r[key] / base[key] if base.get(key) and r.get(key) is not None else None
 
     return {"config": r["config"], "nodes": r["nodes"], "run": r["start"],
-            "reference": reference, "iterations_ratio": of("iterations"),
+            "task": r.get("task"), "reference": reference, "iterations_ratio": of("iterations"),
             "wall_ratio": r["process_wall_s"] / base["process_wall_s"],
             "solve_ratio": of("solve_s"), "function_ratio": of("function_wall_s")}
 
@@ -493,13 +505,40 @@ def ratios(rows: list[dict]) -> list[dict]:
     """Each run against its ``--reference`` run; library / cold and +mult / -mult of the
     same config and mesh."""
     ok = [r for r in rows if "not_run" not in r]
-    refs = {(r["config"], r["nodes"], r["start"]): r for r in ok if r.get("reference")}
-    runs = {(r["config"], r["nodes"], r["start"]): r for r in ok if not r.get("reference")}
+    refs = {(r["config"], r["nodes"], r["start"], r.get("task")): r for r in ok
+            if r.get("reference")}
+    runs = {(r["config"], r["nodes"], r["start"], r.get("task")): r for r in ok
+            if not r.get("reference")}
     out = [_ratio(r, refs[k], "--reference") for k, r in runs.items() if k in refs]
-    for (cfg, n, start), r in runs.items():
+    for (cfg, n, start, task), r in runs.items():
         ref = {"library": "cold", "+mult": "-mult"}.get(start)
-        if ref and (cfg, n, ref) in runs:
-            out.append(_ratio(r, runs[(cfg, n, ref)], ref))
+        if ref and task is None and (cfg, n, ref, None) in runs:
+            out.append(_ratio(r, runs[(cfg, n, ref, None)], ref))
+    return out
+
+
+def suite_totals(rows: list[dict]) -> list[dict]:
+    """Per config, mesh and variant (this, ``--reference``), the ``suite`` tasks' totals:
+    iterations and factorizations of every solve of each run (its earlier solves
+    included), process wall; a task that did not run makes its variant's totals None."""
+    groups: dict[tuple, list[dict]] = {}
+    for r in rows:
+        if r.get("task") is not None:
+            groups.setdefault((r["config"], r["nodes"], bool(r.get("reference"))), []).append(r)
+    def total(rs: list[dict], key: str) -> float | None:
+        vals = [r.get(key) for r in rs] + [e.get(key) for r in rs
+                                           for e in r.get("earlier_solves", [])]
+        return None if any(v is None for v in vals) else sum(vals)
+
+    out = []
+    for (cfg, n, is_ref), rs in groups.items():
+        failed = any("not_run" in r for r in rs)
+        out.append({"config": cfg, "nodes": n, "reference": is_ref, "tasks": len(rs),
+                    "iterations": None if failed else total(rs, "iterations"),
+                    "numeric_factorizations": None if failed else total(
+                        rs, "numeric_factorizations"),
+                    "process_wall_s": None if failed else sum(r["process_wall_s"]
+                                                               for r in rs)})
     return out
 
 
@@ -517,10 +556,14 @@ def assignments(items: list[str], option: str, dotted: bool,
     return out
 
 
-def run_spec(base: Path, data: dict, root: Path, nodes: int, start: str, nearby: bool,
-             ipopt: dict, sets: dict, is_reference: bool, args: argparse.Namespace) -> dict:
-    """The child's spec of one run, its config written into its folder under ``root``."""
-    folder = root / (f"{base.stem}_n{nodes}_{start}" + "".join(
+def run_spec(base: Path, data: dict, root: Path, nodes: int, start: str, speed: float | None,
+             ipopt: dict, sets: dict, is_reference: bool, args: argparse.Namespace,
+             label: str | None = None) -> dict:
+    """The child's spec of one run (``speed``: the task's, None for the config's; ``label``:
+    a suite task's name), its config written into its folder under ``root``."""
+    tag = "" if label is None else "_" + "".join(ch if ch.isalnum() or ch == "." else "-"
+                                                 for ch in label)
+    folder = root / (f"{base.stem}_n{nodes}_{start}{tag}" + "".join(
         f"_{k}-{v}" for k, v in [*ipopt.items(), *sets.items()])
         + ("_reference" if is_reference else ""))
     folder.mkdir(parents=True, exist_ok=True)
@@ -528,8 +571,8 @@ def run_spec(base: Path, data: dict, root: Path, nodes: int, start: str, nearby:
                                   "solver.max_iterations": args.max_iter}
     if start != "cold":
         changes["solver.initial_guess"] = "library"
-    if nearby:
-        changes["speed"] = args.nearby_speed
+    if speed is not None:
+        changes["speed"] = speed
     if ipopt:
         changes["solver.ipopt"] = {**(data.get("solver") or {}).get("ipopt", {}), **ipopt}
     changes.update(sets)
@@ -591,16 +634,26 @@ def main(argv: list[str] | None = None) -> int:
             default = int((data.get("transcription") or {}).get("nodes", 20))
             for token in args.meshes.split(","):
                 n = mesh_nodes(token, default)
-                runs = []
+                # (start, the task's speed or None, its config keys, a suite task's label)
+                runs: list[tuple[str, float | None, dict, str | None]] = []
                 for s in starts:
-                    runs += [("+mult", True), ("-mult", True)] if s == "multipliers" \
-                        else [(s, s in ("+mult", "-mult"))]
-                for name, nearby in runs:
-                    variants = [(False, ipopt, sets)]
+                    if s == "suite":
+                        runs += [("+mult", v, dict(keys), label)
+                                 for label, v, keys in NEARBY_SUITE]
+                    elif s == "multipliers":
+                        runs += [("+mult", args.nearby_speed, {}, None),
+                                 ("-mult", args.nearby_speed, {}, None)]
+                    else:
+                        runs.append((s, args.nearby_speed if s in ("+mult", "-mult") else None,
+                                     {}, None))
+                for name, speed, task_sets, label in runs:
+                    variants = [(False, ipopt, {**task_sets, **sets})]
                     if reference:
-                        variants.append((True, {**ipopt, **ref_ipopt}, {**sets, **ref_sets}))
-                    specs = [run_spec(base, data, tmp, n, name, nearby, v_ipopt, v_sets,
-                                      is_ref, args) for is_ref, v_ipopt, v_sets in variants]
+                        variants.append((True, {**ipopt, **ref_ipopt},
+                                         {**task_sets, **sets, **ref_sets}))
+                    specs = [run_spec(base, data, tmp, n, name, speed, v_ipopt, v_sets,
+                                      is_ref, args, label)
+                             for is_ref, v_ipopt, v_sets in variants]
                     done: list[list[dict]] = [[] for _ in specs]
                     for _ in range(args.repeat):  # in turn, so that both see the same machine
                         for k, spec in enumerate(specs):
@@ -609,17 +662,26 @@ def main(argv: list[str] | None = None) -> int:
                         r = median_run(results)
                         r.update(config=base.name, nodes=n, start=name, reference=is_ref,
                                  ipopt=v_ipopt or None, sets=v_sets or None, probe=args.probe,
-                                 speed=args.nearby_speed if nearby else data.get("speed"))
+                                 speed=speed if speed is not None else data.get("speed"),
+                                 task=label)
                         rows.append(r)
                         print(table([r]).splitlines()[-1], file=sys.stderr, flush=True)
     print(table(rows))
     rel = ratios(rows)
     for q in rel:
-        print(f"{q['config']} N={q['nodes']}: {q['run']} / {q['reference']}: iterations "
+        print(f"{q['config']} N={q['nodes']}: {q['run']}"
+              + (f" [{q['task']}]" if q.get("task") else "")
+              + f" / {q['reference']}: iterations "
               f"{_f(q['iterations_ratio'], '.2f')}, wall {q['wall_ratio']:.2f}, solve "
               f"{_f(q['solve_ratio'], '.2f')}, functions {_f(q['function_ratio'], '.2f')}")
+    totals = suite_totals(rows)
+    for s in totals:
+        print(f"{s['config']} N={s['nodes']}: suite of {s['tasks']} tasks"
+              + (" (--reference)" if s["reference"] else "")
+              + f": iterations {_f(s['iterations'], 'd')}, factorizations "
+              f"{_f(s['numeric_factorizations'], 'd')}, wall {_f(s['process_wall_s'], '.1f')} s")
     print(json.dumps({"omp_num_threads": os.environ.get("OMP_NUM_THREADS"), "runs": rows,
-                      "ratios": rel}))
+                      "ratios": rel, "suite": totals}))
     return 0
 
 

@@ -39,6 +39,36 @@ def test_a_run_against_its_reference_run() -> None:
     assert {r["run"] for r in _bench().ratios([row, ref, lib])} == {"cold", "library"}
 
 
+def test_a_suite_is_totalled_per_variant_and_its_tasks_are_not_confused() -> None:
+    """--starts suite: each task against its own --reference run; totals over every solve
+    of the tasks (earlier solves included), apart for this and the reference; a task that
+    did not run leaves no total."""
+    bench = _bench()
+    assert [label for label, _, _ in bench.NEARBY_SUITE][:3] == ["1.2 m/s", "1.4 m/s", "1.5 m/s"]
+
+    def row(task, it, ref=False, wall=1.0, earlier=()):  # noqa: ANN001, ANN202
+        return {"config": "walk.yaml", "nodes": 12, "start": "+mult", "task": task,
+                "reference": ref, "iterations": it, "numeric_factorizations": 2 * it,
+                "process_wall_s": wall, "solve_s": wall / 2, "function_wall_s": 0.1,
+                "earlier_solves": [{"iterations": e, "numeric_factorizations": e}
+                                   for e in earlier]}
+
+    rows = [row("a", 6), row("a", 20, ref=True), row("b", 10, wall=3.0, earlier=(4,)),
+            row("b", 5, ref=True)]
+    q = bench.ratios(rows)
+    assert sorted(r["iterations_ratio"] for r in q) == [0.3, 2.0]
+    totals = {t["reference"]: t for t in bench.suite_totals(rows)}
+    assert (totals[False]["iterations"], totals[False]["numeric_factorizations"],
+            totals[False]["process_wall_s"]) == (20, 36, 4.0)
+    assert (totals[True]["iterations"], totals[True]["tasks"]) == (25, 2)
+    failed = bench.suite_totals([row("a", 6), {**row("b", 1), "not_run": "timeout"}])
+    assert failed[0]["iterations"] is None and failed[0]["process_wall_s"] is None
+    # runs that are no suite's have no totals, and +mult / -mult still pair up
+    plain = [{**row(None, 6), "start": "+mult"}, {**row(None, 12), "start": "-mult"}]
+    assert bench.suite_totals(plain) == []
+    assert [r["reference"] for r in bench.ratios(plain)] == ["-mult"]
+
+
 def test_the_arm_hold_probes_take_the_hold_or_its_price_away(tmp_path, monkeypatch) -> None:
     """--probe held-at-own-price: the held solve keeps the config's arm weights;
     --probe unheld-arms: a walk not started from its own gait is solved from its guess at
