@@ -384,8 +384,7 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
             # solve releases the arms
             if pred.config.transcription.nodes != coarse_nodes:
                 return plain_held_first(pred, guess, out, log)
-            held = walk_run.build(walk_run.arms_held_config(pred.config), out, log=log)
-            held.study.name = f"{pred.study.name or 'walk'}, the arms held"
+            held = walk_run.arms_held_prediction(pred, out, log)
             return held.study.solve(walk_run.ground_start(held, guess))
 
         walk_run.solve_arms_held_first = held_only

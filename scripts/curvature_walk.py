@@ -109,7 +109,7 @@ def cold_iterate(pred, cfg, iterations: int):  # noqa: ANN001, ANN201
 def held_iterate(pred, cfg, iterations: int):  # noqa: ANN001, ANN201
     """The cold walk's first 55-DOF solve (the arms held, ``walk.solve_arms_held_first``)
     stopped after ``iterations``; returns its prediction too (its problem is not ``pred``'s)."""
-    held = walk.build(walk.arms_held_config(pred.config), None, log=None)
+    held = walk.arms_held_prediction(pred, None, log=None)
     guess = walk.ground_start(held, _sagittal_start(pred, cfg))
     return (held, *_stopped(held, held.study.transcription.transcribe(held.problem, guess),
                             iterations))

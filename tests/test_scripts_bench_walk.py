@@ -107,19 +107,18 @@ def test_the_held_coarse_probe_ends_only_the_coarse_mesh_at_its_held_solve(monke
 
     from predyn.tasks.walk import run as walk_run
 
-    for name in ("solve_arms_held_first", "build", "arms_held_config", "ground_start"):
+    for name in ("solve_arms_held_first", "arms_held_prediction", "ground_start"):
         monkeypatch.setattr(walk_run, name, getattr(walk_run, name))  # restored afterwards
     monkeypatch.setattr(walk_run, "solve_arms_held_first",
                         lambda pred, guess, out, log: "held, then released")
-    monkeypatch.setattr(walk_run, "arms_held_config", lambda cfg: ("held", cfg))
     monkeypatch.setattr(walk_run, "ground_start", lambda pred, guess: guess)
     built: list[object] = []
 
-    def build(cfg, out, log=None):  # noqa: ANN001, ANN202
-        built.append(cfg)
+    def held_prediction(pred, out, log):  # noqa: ANN001, ANN202
+        built.append(("held", pred.config))
         return SimpleNamespace(study=SimpleNamespace(name=None, solve=lambda g: ("held", g)))
 
-    monkeypatch.setattr(walk_run, "build", build)
+    monkeypatch.setattr(walk_run, "arms_held_prediction", held_prediction)
     _bench().apply_probe("held-coarse=12", None, None, 0.5)
 
     def pred(nodes: int):  # noqa: ANN202

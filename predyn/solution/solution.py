@@ -58,23 +58,17 @@ def copy_solution(src: str | Path, dest: str | Path) -> Path:
     them). The arrays are written as read; each file is written whole or not at all.
     """
     src, dest = Path(src), Path(dest)
-    path = src / SOLUTION_FILE
+    arrays = _read_arrays(src)
     try:
-        with np.load(path, allow_pickle=False) as data:
-            arrays = {k: np.array(data[k]) for k in data.files}
         meta = json.loads(str(arrays.pop("metadata")))
-    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile, zlib.error) as exc:
-        raise InputError(f"not a readable {SOLUTION_FILE} ({_first_line(exc)})",
-                         file=str(path)) from None
-    dest.mkdir(parents=True, exist_ok=True)
+    except (KeyError, ValueError):
+        raise InputError("expected JSON metadata", file=str(src / SOLUTION_FILE)) from None
     model = _model_path(meta, src)
     meta.pop("model_relpath", None)
     if model:
         meta["model_path"] = model
-        meta["model_relpath"] = os.path.relpath(model, dest.resolve())
-    text = json.dumps(meta, default=_json_default)
-    atomic_write(dest / SOLUTION_FILE,
-                 lambda fh: np.savez(fh, metadata=np.array(text), **arrays), mode="wb")
+    dest.mkdir(parents=True, exist_ok=True)
+    _write_npz(dest, arrays, meta, model)
     summary = src / SUMMARY_FILE
     if summary.is_file() and summary.resolve() != (dest / SUMMARY_FILE).resolve():
         atomic_write_text(dest / SUMMARY_FILE, summary.read_text(encoding="utf-8"))
@@ -203,17 +197,7 @@ class Solution:
         arrays = {"t": self.t, "q": self.q, "v": self.v, "a": self.a, "tau": self.tau}
         arrays.update({f"control__{k}": v for k, v in self.controls.items()})
         arrays.update({f"extra__{k}": v for k, v in self.extras.items()})
-        metadata = self.metadata()
-        if self.model_path:
-            # Relative to the folder too: a model written into the output folder (a
-            # generated URDF) is found again after the folder is moved or renamed.
-            metadata["model_relpath"] = os.path.relpath(self.model_path, folder.resolve())
-        meta = json.dumps(metadata, default=_json_default)
-
-        def write_npz(fh):
-            np.savez(fh, metadata=np.array(meta), **arrays)
-
-        atomic_write(folder / SOLUTION_FILE, write_npz, mode="wb")
+        _write_npz(folder, arrays, self.metadata(), self.model_path)
         summary = {"converged": self.converged, "status": self.status,
                    "objective": self.objective, "iterations": self.iterations,
                    "solve_time_s": self.solve_time_s, "final_time": self.final_time,
@@ -255,20 +239,7 @@ class Solution:
         values that are not finite (extras may hold NaN where they are undefined).
         """
         folder = Path(folder)
-        path = folder / SOLUTION_FILE
-        try:
-            if not path.is_file():
-                raise InputError(f"not a predyn output folder (no {SOLUTION_FILE})",
-                                 file=str(folder))
-            with np.load(path, allow_pickle=False) as data:
-                arrays = {k: np.array(data[k]) for k in data.files}
-        except InputError:
-            raise
-        except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile,
-                zlib.error) as exc:
-            raise InputError(f"not a readable {SOLUTION_FILE} (truncated or corrupt: "
-                             f"{_first_line(exc)})", file=str(path)) from None
-        return cls._from_arrays(arrays, folder, str(path))
+        return cls._from_arrays(_read_arrays(folder), folder, str(folder / SOLUTION_FILE))
 
     @classmethod
     def _from_arrays(cls, arrays: dict[str, np.ndarray], folder: Path, file: str) -> Solution:
@@ -331,6 +302,32 @@ class Solution:
         return cls(t=t, q=q, v=arrays["v"], a=arrays["a"], tau=arrays["tau"],
                    dof_names=dof_names, tau_names=tau_names, controls=controls, extras=extras,
                    model_path=_model_path(meta, folder), **fields)
+
+
+def _read_arrays(folder: Path) -> dict[str, np.ndarray]:
+    """Every entry of ``folder/solution.npz`` (the metadata among them); a missing,
+    truncated or corrupt file is an :class:`InputError` naming it."""
+    path = folder / SOLUTION_FILE
+    if not path.is_file():
+        raise InputError(f"not a predyn output folder (no {SOLUTION_FILE})", file=str(folder))
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            return {k: np.array(data[k]) for k in data.files}
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as exc:
+        raise InputError(f"not a readable {SOLUTION_FILE} (truncated or corrupt: "
+                         f"{_first_line(exc)})", file=str(path)) from None
+
+
+def _write_npz(folder: Path, arrays: dict[str, np.ndarray], metadata: dict[str, object],
+               model_path: str | None) -> None:
+    """``folder/solution.npz`` (whole or not at all): the arrays and the metadata, with the
+    model's path relative to the folder too, so that a model written into the output folder
+    (a generated URDF) is found again after the folder is moved or renamed."""
+    if model_path:
+        metadata = {**metadata, "model_relpath": os.path.relpath(model_path, folder.resolve())}
+    text = json.dumps(metadata, default=_json_default)
+    atomic_write(folder / SOLUTION_FILE,
+                 lambda fh: np.savez(fh, metadata=np.array(text), **arrays), mode="wb")
 
 
 def _model_path(meta: dict[str, object], folder: Path) -> str | None:

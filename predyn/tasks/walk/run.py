@@ -828,6 +828,15 @@ def arms_held_config(cfg: WalkConfig, both_sides: bool = False) -> WalkConfig:
     return derived_config(cfg, data)
 
 
+def arms_held_prediction(pred: WalkPrediction, out: Path | None,
+                         log: TextIO | None) -> WalkPrediction:
+    """``pred``'s walk with the arms held (:func:`arms_held_config`; both arms of a stride),
+    its solve titled so in the progress."""
+    held = build(arms_held_config(pred.config, both_sides=pred.is_stride), out, log=log)
+    held.study.name = f"{pred.study.name or 'walk'}, the arms held"
+    return held
+
+
 def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001
                           log: TextIO | None) -> Solution:
     """The walk from a guess that is not a solved gait of its task (the sagittal stage's
@@ -843,8 +852,7 @@ def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa
     stays in the problem. A held solve that does not converge is not a start: the walk is
     then solved from the guess directly.
     """
-    held = build(arms_held_config(pred.config, both_sides=pred.is_stride), out, log=log)
-    held.study.name = f"{pred.study.name or 'walk'}, the arms held"
+    held = arms_held_prediction(pred, out, log)
     if log is not None:
         print("[stage] the arms held hanging first (declared ranges), then released",
               file=log)
