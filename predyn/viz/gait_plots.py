@@ -15,8 +15,9 @@ from predyn.viz.plots import plt, save_png  # plots selects the Agg backend firs
 JOINTS = ("hip_flexion", "knee_flexion", "ankle_flexion")
 LABELS = {"hip_flexion": "hip flexion", "knee_flexion": "knee flexion",
           "ankle_flexion": "ankle dorsiflexion"}
-#: Margins of each figure (fractions of its size), fixed: matplotlib's tight layout measured
-#: every label's extent and took ~0.4 s of the ~1.2 s these four figures cost.
+#: Margins of each figure (fractions of its size), fixed: matplotlib's tight layout measures
+#: every label's extent (scripts/bench_figures.py: these four figures and the validation
+#: figure 1.9 s against 2.9 s with it).
 FIXED_MARGINS = {
     "panels_3": {"left": 0.065, "right": 0.99, "bottom": 0.15, "top": 0.91, "wspace": 0.2},
     "grf": {"left": 0.08, "right": 0.99, "bottom": 0.15, "top": 0.91, "wspace": 0.28},

@@ -81,7 +81,8 @@ def plot_validation(result: dict[str, object], path: str | Path) -> Path:
                  "0 % = its heel strike (from the forces)", fontsize=11)
     for ax in axes[-1]:
         ax.set_xlabel("gait cycle (%)", fontsize=8)
-    # fixed margins: the tight layout took ~0.6 s of the figure's ~1.5 s
+    # fixed margins: the tight layout measures every label's extent (gait_plots'
+    # FIXED_MARGINS; scripts/bench_figures.py)
     fig.subplots_adjust(left=0.045, right=0.99, bottom=0.05, top=0.93, wspace=0.28,
                         hspace=0.42)
     return save_png(fig, Path(path))
