@@ -87,8 +87,9 @@ a 55-DOF walk not started from its own gait (``--starts cold``) directly, withou
 arms of ``walk.solve_arms_held_first``; ``held-at-own-price`` holds them at the config's own
 arm weights instead of ``walk.HELD_ARM_PRICE`` (docs/walking.md, Initial guess);
 ``kinematic-scales`` builds a library start's NLP scaled from the task's kinematic guess, as a
-sweep's point is (``predyn.studies.point``), without the entry's multipliers: the objective's
-weights follow the scales, so that NLP has another optimum (docs/walking.md, Speed);
+sweep's point is (``predyn.studies.point``), without the entry's multipliers: the same
+optimum as the entry's NLP (the objective's weights come from the pattern), other scales
+(docs/walking.md, Speed);
 ``in-order-rows`` is the previous version's choice of stance rows (each loaded set's rows
 in their order, kept when independent of those before) and ``pivot-only-rows`` the pivoted
 choice without the rows of the set before kept first (docs/walking.md, Contact and Speed);
@@ -396,8 +397,9 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
         from predyn.tasks.walk import run as walk_run
 
         # a library start scaled as a sweep's point is (predyn.studies.point: the problem's
-        # default guess), so its NLP is another than the entry's: the entry's multipliers
-        # do not belong to it
+        # default guess): the same optimum as the entry's NLP (the objective's weights come
+        # from the pattern either way), other scales, so the entry's multipliers do not
+        # belong to it
         gait_library.library_scale_guess = lambda pred, gait: walk_run.kinematic_guess(pred)
         gait_library.library_multipliers = lambda gait: None
     elif name in ("in-order-rows", "pivot-only-rows"):

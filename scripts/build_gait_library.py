@@ -34,9 +34,10 @@ Each entry is the best solution found of its config's problem among its starts (
 - ``from`` (with ``--from DIR``): the config solved warm from the solution in DIR, a solve
   made elsewhere (another mesh, a longer continuation).
 
-The solve with the lowest objective is kept (all solve the same problem, whose measure does
-not depend on the start), then polished: solved warm from itself, so that its IPOPT
-multipliers belong to the NLP a walk started from it builds (scaled from the entry). Kept as
+The solve with the lowest objective is kept (all solve the same problem: the measure and the
+objective's weights do not depend on the start, ``HermiteSimpson.weight_guess``), then
+polished: solved warm from itself, so that its IPOPT multipliers belong to the NLP a walk
+started from it builds (scaled from the entry). Kept as
 ``solution.npz`` + ``summary.json`` + ``multipliers.npz`` (see predyn.tasks.walk.library):
 ``--polish``: only that last step, on the current entries.
 Prints a table and ends with one JSON line.

@@ -308,13 +308,13 @@ def test_shipped_config_converges(tmp_path: Path) -> None:
 
     result = compare_folder(tmp_path / "out", figure=False)
     f = {x["name"]: x["value"] for x in result["features"] if x["available"]}
-    # 27/33 since the arms are priced per N m as PredSim's actuators (24 priced 1000 per DOF,
-    # 25 with the arms held back)
-    assert result["summary"]["features_within_2sd"] >= 27
-    # known flaw, measured: 49.9 deg since the arms are priced per N m (51.7 priced 1000 per
-    # DOF, 50.8 before, 44.7 with the power cost alone), within 2 SD of the norm (59 +- 6)
-    # but just below the band of 50-70 deg (docs/walking.md, Results)
-    assert 48.0 <= f["knee_swing_peak"] <= 70.0
+    # 26/33 since the objective's weights come from the kinematic pattern (27 at the
+    # previous entry, an optimum of the NLP weighted by its start's scales; 24 with the arms
+    # priced 1000 per DOF, 25 with the arms held back; docs/walking.md, Results)
+    assert result["summary"]["features_within_2sd"] >= 26
+    # 50.8 deg (49.9 at the previous entry, 51.7 priced 1000 per DOF, 44.7 with the power
+    # cost alone), in the band of 50-70 deg, normal 59 +- 6
+    assert 50.0 <= f["knee_swing_peak"] <= 70.0
     assert 66.0 <= f["knee_swing_peak_timing"] <= 78.0
     assert f["knee_terminal_swing_min"] < 10.0
     # the ankle pushes off since the toe joint's own spring (+5.9 deg before, normal -20)
@@ -326,24 +326,25 @@ def test_shipped_config_converges(tmp_path: Path) -> None:
     # (shoulder arc 41 deg, abduction <= 22, elbow <= 11; held behind the back before: 8 deg)
     assert f["shoulder_abduction_max"] <= 25.0 and f["elbow_flexion_max"] <= 60.0
     assert 10.0 <= f["shoulder_flexion_arc"] <= 45.0 and f["arm_leg_antiphase_r"] < 0.0
-    # the step's width within the band since the arms are priced per N m (0.122 m,
+    # the step's width within the band since the arms are priced per N m (0.132 m,
     # normal 0.10 +- 0.03; 0.207 priced 1000 per DOF, docs/walking.md, Results)
     assert 0.05 <= f["step_width"] <= 0.16
-    # two GRF peaks and a small maximum more (docs/walking.md)
-    assert f["vgrf_local_maxima"] <= 3
+    # known flaw, measured: two GRF peaks and two small maxima more (one more at the
+    # previous entry; docs/walking.md, Results)
+    assert f["vgrf_local_maxima"] <= 4
     assert 1.0 <= f["vgrf_first_peak"] <= 1.3 and 1.0 <= f["vgrf_second_peak"] <= 1.3
     assert 0.6 <= f["vgrf_valley"] <= 0.9
     assert f["knee_moment_zigzag"] <= 0.2
-    assert f["knee_moment_peak"] <= 0.6  # 0.52 N m/kg (normal 0.37 +- 0.23; 0.83 before)
-    # known flaw, measured: the pelvis tilts through 10.5 deg (normal 4.6 +- 1.2; 3.5 priced
-    # 1000 per DOF; 6.3 at an optimum 0.06 % dearer, docs/walking.md, Results)
+    assert f["knee_moment_peak"] <= 0.6  # 0.50 N m/kg (normal 0.37 +- 0.23; 0.83 before)
+    # known flaw, measured: the pelvis tilts through 9.8 deg (normal 4.6 +- 1.2; 10.5 at the
+    # previous entry, 3.5 priced 1000 per DOF; docs/walking.md, Results)
     assert f["pelvic_tilt_range"] <= 11.0
-    assert f["pelvic_obliquity_range"] <= 13.0  # 12.5 deg, within 2 SD (16.1 before)
-    assert f["pelvic_rotation_range"] <= 42.0  # 40 deg (2 SD: 20; 46 before)
+    assert f["pelvic_obliquity_range"] <= 13.0  # 12.6 deg, at 2 SD (16.1 priced per DOF)
+    assert f["pelvic_rotation_range"] <= 42.0  # 39 deg (2 SD: 20; 46 priced per DOF)
     r = result["summary"]["curve_r"][result["summary"]["primary_set"]]
-    # 0.95 / 0.96 / 0.89 / 0.99 (0.99 / 0.97 / 0.96 / 0.99 priced 1000 per DOF)
+    # 0.95 / 0.97 / 0.90 / 0.99, the issue's >= 0.90 (the previous entry's ankle 0.89)
     assert r["vgrf_bw"] >= 0.95 and r["hip_flexion"] >= 0.94 and r["knee_flexion"] >= 0.95
-    assert r["ankle_dorsiflexion"] >= 0.88
+    assert r["ankle_dorsiflexion"] >= 0.90
 
 
 def test_the_shipped_stair_starts_from_its_entry_and_clears_the_nosings(tmp_path: Path) -> None:

@@ -343,6 +343,43 @@ def test_mesh_refinement_solves_the_fine_mesh_s_own_nlp(tmp_path: Path) -> None:
             f"{refined.iterations})") in line
 
 
+def test_the_walk_s_objective_does_not_follow_the_start(result) -> None:
+    """The same physical trajectory has the same scaled objective (measure over its nominal,
+    plus the midpoint smoothing) in a walk's NLP whichever guess its scales come from: the
+    weights come from the kinematic pattern. Scaled from the start instead (a transcription
+    without ``weight_guess``), the two NLPs weigh the same point differently."""
+    import copy
+
+    import casadi as ca
+
+    pred = result[0]
+    guess = walk.kinematic_guess(pred)
+
+    def heavier(times: np.ndarray) -> dict[str, np.ndarray]:
+        g = dict(guess(times))
+        g["tau"] = 3.0 * g["tau"]  # other torque scales, unclipped by the limits
+        return g
+
+    def objective(transcription) -> tuple[float, float]:  # noqa: ANN001
+        nlp = transcription.transcribe(pred.problem, guess)
+        return float(ca.Function("f", [nlp.x], [nlp.f])(nlp.x0)), float(
+            nlp.info["objective_nominal"])
+
+    tr = pred.study.transcription
+    assert tr.weight_guess is not None and tr.midpoint_smoothing > 0
+    other = copy.copy(tr)
+    other.scale_guess = heavier
+    (f0, n0), (f1, n1) = objective(tr), objective(other)
+    assert f1 == pytest.approx(f0, rel=1e-12) and n1 == n0
+    own = tr.weight_guess
+    tr.weight_guess = other.weight_guess = None
+    try:
+        (g0, m0), (g1, m1) = objective(tr), objective(other)
+    finally:
+        tr.weight_guess = own  # (the module's walk is shared by the other tests)
+    assert m1 != pytest.approx(m0, rel=1e-3) and g1 != pytest.approx(g0, rel=1e-3)
+
+
 def test_every_free_unknown_enters_the_nlp(tmp_path: Path) -> None:
     """A point of the planar model cannot move sideways: its anchor's y is fixed, not left a
     free unknown that enters nothing (IPOPT then perturbed the Hessian in every iteration)."""

@@ -55,9 +55,12 @@ def predict(cfg: BaseModel, out: Path | None = None, start: Solution | None = No
 def with_scales_of(study: Study, guess: GuessProvider) -> Study:
     """``study`` whose NLP takes its scales from ``guess`` (the cold solve's start).
 
-    The scales set the objective's nominal and the smoothing weights, so a warm start with
-    scales from its own start would solve another NLP than the cold solve of the same config
-    (measured on the sagittal walk: objective 0.325 instead of 0.0817 at the same p).
+    A walk's objective weights come from its kinematic pattern whatever the scales
+    (``HermiteSimpson.weight_guess``), so for a walk this sets only the conditioning; a
+    transcription without ``weight_guess`` weighs its objective by these scales too, and a
+    warm start with scales from its own start would then solve another NLP than the cold
+    solve of the same config (measured on the sagittal walk, before the walk had its own
+    weights: objective 0.325 instead of 0.0817 at the same p).
     """
     transcription = copy.copy(study.transcription)
     transcription.scale_guess = guess

@@ -35,6 +35,8 @@ class SymbolicTrajectory(ABC):
     v_scale: np.ndarray
     a_scale: np.ndarray
     tau_scale: np.ndarray
+    #: the torque magnitudes that weigh the objective (its nominal, the midpoint smoothing)
+    tau_weight_scale: np.ndarray
     tau_limits: np.ndarray
     guess: dict[str, np.ndarray]
 

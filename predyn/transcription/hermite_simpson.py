@@ -109,7 +109,8 @@ class _Builder(SymbolicTrajectory):
     def __init__(self, problem: Problem, nodes: int, guess: dict[str, np.ndarray],
                  mesh: tuple[np.ndarray, np.ndarray], scaling: bool = True,
                  midpoint_controls: str = "free", torque_scale_floor: float = 1e-3,
-                 scale_from: dict[str, np.ndarray] | None = None):
+                 scale_from: dict[str, np.ndarray] | None = None,
+                 weight_from: dict[str, np.ndarray] | None = None):
         self.problem = problem
         self.N = nodes
         self.n_points = 2 * nodes + 1
@@ -137,15 +138,24 @@ class _Builder(SymbolicTrajectory):
         self.v_scale = scale(sg["v"], b.v_lower, b.v_upper)
         self.a_scale = scale(sg["a"], b.a_lower, b.a_upper)
         self.tau_scale = scale(sg["tau"], b.tau_lower, b.tau_upper)
-        if scaling and torque_scale_floor > 1e-3:
-            # A DOF the guess leaves unloaded (a hanging arm) would have its torque and its
-            # equation of motion measured in 1e-3 of its limit: IPOPT then sees its smallest
-            # residual magnified a thousand times and takes large steps to remove it.
-            bound = np.maximum(np.abs(b.tau_lower), np.abs(b.tau_upper))
-            floor = np.where(np.isfinite(bound), torque_scale_floor * bound, 0.0)
-            self.tau_scale = np.maximum(self.tau_scale, floor)
-        if scaling:
-            self.tau_scale = _twin_symmetric(self.tau_scale, problem)
+        bound = np.maximum(np.abs(b.tau_lower), np.abs(b.tau_upper))
+        floor = np.where(np.isfinite(bound), torque_scale_floor * bound, 0.0)
+
+        def torque_scale(source: dict[str, np.ndarray]) -> np.ndarray:
+            s = scale(source["tau"], b.tau_lower, b.tau_upper)
+            if scaling and torque_scale_floor > 1e-3:
+                # A DOF the guess leaves unloaded (a hanging arm) would have its torque and
+                # its equation of motion measured in 1e-3 of its limit: IPOPT then sees its
+                # smallest residual magnified a thousand times and takes large steps to
+                # remove it.
+                s = np.maximum(s, floor)
+            return _twin_symmetric(s, problem) if scaling else s
+
+        self.tau_scale = torque_scale(sg)
+        #: the torque magnitudes that weigh the objective (its nominal, the smoothing): from
+        #: ``weight_from`` when given, so that the optimum does not follow the start
+        self.tau_weight_scale = (self.tau_scale if weight_from is None
+                                 else torque_scale(weight_from))
         self.tau_limits = problem.tau_limits
         self.q = self._matrix("q", guess["q"], b.q_lower, b.q_upper, self.q_scale)
         self.v = self._matrix("v", guess["v"], b.v_lower, b.v_upper, self.v_scale)
@@ -345,12 +355,15 @@ class HermiteSimpson(Transcription):
             the cache has; ``"always"``; ``"never"``, the default;
             :mod:`predyn.transcription.point_blocks`).
         log: where a compilation is announced before it starts (None: silent).
-        scale_guess: where the scales of the unknowns come from (default: the start of
-            each solve). The torque scales set the objective's nominal (and a weighted sum's
-            term nominals) and the midpoint smoothing's weights, so they change the optimum,
-            not only the conditioning: a warm start from another solution solves a
-            different NLP unless its scales come from the same guess as the cold solve's
-            (``predyn.studies.point`` passes the problem's default guess).
+        scale_guess: where the scales of the unknowns and of the constraints come from
+            (default: the start of each solve). They change only the conditioning, unless
+            ``weight_guess`` is None.
+        weight_guess: where the torque magnitudes that weigh the objective come from: the
+            objective's nominal (T sum_i p_i s_i^2 of an effort) and the midpoint
+            smoothing's s_i, so they shape the optimum (default: the scales'). A guess that
+            depends on the problem alone (a walk's kinematic pattern) makes the NLP's
+            optimum the same from every start: a cold solve, a warm start from a library
+            gait and a sweep's point then solve one problem.
     """
 
     def __init__(self, nodes: int = 40, scaling: bool = True, midpoint_controls: str = "free",
@@ -358,6 +371,7 @@ class HermiteSimpson(Transcription):
                  midpoint_smoothing: float = 0.0,
                  torque_scale_floor: float = 1e-3,
                  scale_guess: GuessProvider | None = None,
+                 weight_guess: GuessProvider | None = None,
                  compile_derivatives: str = "never", log: TextIO | None = None):
         if nodes < 1:
             raise ValueError("nodes must be >= 1")
@@ -382,6 +396,7 @@ class HermiteSimpson(Transcription):
                              f"{torque_scale_floor}")
         self.torque_scale_floor = float(torque_scale_floor)
         self.scale_guess = scale_guess
+        self.weight_guess = weight_guess
 
     def mesh(self, problem: Problem) -> tuple[np.ndarray, np.ndarray]:
         """Point times t_j = c_j + d_j T of the 2N+1 collocation points.
@@ -421,7 +436,9 @@ class HermiteSimpson(Transcription):
         g0 = guess(times)
         traj = _Builder(problem, self.nodes, g0, (mesh_c, mesh_d), self.scaling,
                         self.midpoint_controls, self.torque_scale_floor,
-                        scale_from=None if scale_guess is None else scale_guess(times))
+                        scale_from=None if scale_guess is None else scale_guess(times),
+                        weight_from=(None if self.weight_guess is None
+                                     else self.weight_guess(times)))
         N, M = self.nodes, traj.n_points
         nodes_k, mids, nodes_k1 = list(range(0, M - 1, 2)), list(range(1, M, 2)), \
             list(range(2, M, 2))
@@ -520,7 +537,7 @@ class HermiteSimpson(Transcription):
     @staticmethod
     def _smoothing(problem: Problem, traj: _Builder) -> ca.MX:
         """The midpoint smoothing term without its weight (see ``midpoint_smoothing``)."""
-        terms = [(traj.tau, traj.tau_scale)] if traj.n_tau else []
+        terms = [(traj.tau, traj.tau_weight_scale)] if traj.n_tau else []
         for e in problem.forces:
             terms.append((traj.controls[e.name], e.control_scale() if traj.scaling
                           else np.ones(e.n_controls)))

@@ -54,4 +54,4 @@ class MinMax(PerformanceMeasure):
         return z
 
     def nominal(self, traj: SymbolicTrajectory) -> float:
-        return float(np.max(traj.tau_scale)) or 1.0
+        return float(np.max(traj.tau_weight_scale)) or 1.0

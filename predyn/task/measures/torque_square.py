@@ -69,4 +69,4 @@ class TorqueSquare(PerformanceMeasure):
 
     def nominal(self, traj: SymbolicTrajectory) -> float:
         p = self._point_weights(traj)
-        return float(traj.final_time_guess * np.dot(p, traj.tau_scale**2)) or 1.0
+        return float(traj.final_time_guess * np.dot(p, traj.tau_weight_scale**2)) or 1.0

@@ -349,10 +349,16 @@ def build(cfg: WalkConfig, out: Path | None = None,
                               expand=False if cfg.transcription.block_hessian else None,
                               options={**WALK_IPOPT_OPTIONS, **cfg.solver.ipopt}),
                   restarts=cfg.solver.restarts, log=log)
-    return WalkPrediction(cfg, skeleton, problem, study, contact, symmetry, mirror, speed,
+    pred = WalkPrediction(cfg, skeleton, problem, study, contact, symmetry, mirror, speed,
                           step_length, step_time, body_weight, passive,
                           point_kinds={p.frame: k for p, k in zip(points, kinds, strict=True)},
                           gait_schedule=gait, arm_check=arm_check)
+    # The objective's weights (its nominal, the midpoint smoothing's torque scales) from the
+    # kinematic pattern, which depends on the config alone: otherwise they follow the start,
+    # and predict, predict --cold and a sweep's point solved three problems whose optima
+    # differed by up to 2.6 % (docs/walking.md, "Where the objective's weights come from").
+    study.transcription.weight_guess = kinematic_guess(pred)
+    return pred
 
 
 def arm_trunk_check(cfg: WalkConfig, skeleton: Skeleton) -> BodyClearance | None:
