@@ -109,6 +109,33 @@ def test_midpoint_smoothing_is_reported_apart_from_the_measure(pendulum, true_mo
         HermiteSimpson(20, midpoint_smoothing=-1.0)
 
 
+def test_weight_guess_fixes_the_objective_whatever_the_scales(pendulum, true_motion):
+    """With ``weight_guess`` the objective's nominal and the smoothing's torque scales come
+    from that guess: NLPs scaled from two different guesses give the same physical point the
+    same f. Without it they follow the scales, and the two NLPs weigh the point differently."""
+    import casadi as ca
+
+    problem = _pendulum_problem(pendulum, true_motion, 0.43)
+    guess = interpolated_guess(problem)
+
+    def heavier(times):
+        g = dict(guess(times))
+        g["tau"] = 3.0 * g["tau"] + 1.0
+        return g
+
+    def f_and_nominal(**kw):
+        nlp = HermiteSimpson(20, midpoint_smoothing=1.0, **kw).transcribe(problem, guess)
+        return (float(ca.Function("f", [nlp.x], [nlp.f])(nlp.x0)),
+                float(nlp.info["objective_nominal"]))
+
+    fixed = [f_and_nominal(weight_guess=guess, scale_guess=sg) for sg in (None, heavier)]
+    assert fixed[1][0] == pytest.approx(fixed[0][0], rel=1e-12)
+    assert fixed[1][1] == pytest.approx(fixed[0][1], rel=1e-12)
+    free = [f_and_nominal(scale_guess=sg) for sg in (None, heavier)]
+    assert free[1][1] != pytest.approx(free[0][1], rel=1e-3)
+    assert free[1][0] != pytest.approx(free[0][0], rel=1e-3)
+
+
 def test_unactuated_scale_floor_is_the_mass_matrix_entry_times_the_models_g(pendulum):
     """An unactuated row the guess leaves almost unloaded is scaled by M_ii |g|, |g| the
     problem's model's: with g doubled, the floor doubles."""
