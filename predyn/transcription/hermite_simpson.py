@@ -137,7 +137,6 @@ class _Builder(SymbolicTrajectory):
         self.q_scale = scale(sg["q"], b.q_lower, b.q_upper)
         self.v_scale = scale(sg["v"], b.v_lower, b.v_upper)
         self.a_scale = scale(sg["a"], b.a_lower, b.a_upper)
-        self.tau_scale = scale(sg["tau"], b.tau_lower, b.tau_upper)
         bound = np.maximum(np.abs(b.tau_lower), np.abs(b.tau_upper))
         floor = np.where(np.isfinite(bound), torque_scale_floor * bound, 0.0)
 
