@@ -110,10 +110,15 @@ from predyn.transcription.hermite_simpson import interpolate_quadratic
 #: (the pelvis's yaw, the upper spine, the head; scripts/curvature_walk.py), so 1e-4 froze
 #: those directions for the first iterations, IPOPT lowering δ_w by only a third per
 #: iteration after it (measured over five nearby tasks and the cold walk: 70 against 87
-#: and 98 against 104 iterations; docs/walking.md, Speed).
+#: and 98 against 104 iterations; docs/walking.md, Speed). No least-squares estimate of the
+#: constraint multipliers at the start of a solve (``constr_mult_init_max`` 0): IPOPT
+#: discards an estimate larger than the option (1e3 by default), and every walk solve's was
+#: (max |y_c| 1.4e3-1.9e5 in the IPOPT logs of the cold walk), so each solve paid one KKT
+#: factorization for multipliers it then set to zero; keeping them (1e4, 1e6) was slower.
 WALK_IPOPT_OPTIONS: dict[str, object] = {"mumps_pivot_order": 5, "mumps_pivtol": 1e-4,
                                          "mumps_permuting_scaling": 0,
-                                         "first_hessian_perturbation": 1e-8}
+                                         "first_hessian_perturbation": 1e-8,
+                                         "constr_mult_init_max": 0.0}
 
 
 @dataclass
