@@ -1,6 +1,7 @@
 """Solve the library gaits from their configs and store them in predyn/data/gaits/.
 
     python scripts/build_gait_library.py [--only NAME] [--starts A,B] [--from DIR] [--polish]
+        [--max-iterations N]
 
 Each entry is the best solution found of its config's problem among its starts (``GAITS``):
 
@@ -39,7 +40,10 @@ objective's weights do not depend on the start, ``HermiteSimpson.weight_guess``)
 polished: solved warm from itself, so that its IPOPT multipliers belong to the NLP a walk
 started from it builds (scaled from the entry). Kept as
 ``solution.npz`` + ``summary.json`` + ``multipliers.npz`` (see predyn.tasks.walk.library):
-``--polish``: only that last step, on the current entries.
+``--polish``: only that last step, on the current entries. ``--max-iterations N``: IPOPT's
+iteration limit of every solve of the build (the configs' own otherwise, 3000), so that a
+start that crawls (a stair warm from an entry of another measure ran past 7 min) ends as not
+converged instead of holding the build.
 Prints a table and ends with one JSON line.
 """
 
@@ -55,7 +59,6 @@ from pathlib import Path
 
 import numpy as np
 
-from predyn.config import load_config
 from predyn.config.loader import config_from_data, read_yaml
 from predyn.solution import Solution, copy_solution
 from predyn.tasks.walk import run as walk
@@ -87,11 +90,23 @@ PELVIS_HELD = {"pelvis_rotation": [-10.0, 10.0]}
 HELD = {"arms-down": ARMS_DOWN, "arms-hanging": ARMS_HANGING, "pelvis-held": PELVIS_HELD}
 
 
+#: ``--max-iterations``: IPOPT's iteration limit of every solve (None: the configs' own)
+MAX_ITERATIONS: int | None = None
+
+
+def config_data(config: Path) -> dict:
+    """The config file's mapping, with this build's iteration limit (``--max-iterations``)."""
+    data = read_yaml(config)
+    if MAX_ITERATIONS is not None:
+        data["solver"] = {**(data.get("solver") or {}), "max_iterations": MAX_ITERATIONS}
+    return data
+
+
 def warm(config: Path, start: Solution, out: Path, joint_ranges: dict | None = None,
          ground: dict | None = None, first_step: bool = False):
     """The config (with other joint ranges or ground if given) solved warm from ``start``
     (stretched to the step time; ``first_step``: its first step as it is, a stride's)."""
-    data = read_yaml(config)
+    data = config_data(config)
     if joint_ranges is not None:
         data["joint_ranges"] = joint_ranges
     if ground is not None:
@@ -117,7 +132,7 @@ def level_first(config: Path, out: Path):
     for stage, ground in (("level", {"kind": "flat"}),
                           ("low", {"kind": "stairs", "rise": STAIR_FIRST_RISE}),
                           ("stair", {"kind": "stairs", "rise": rise})):
-        data = read_yaml(config)
+        data = config_data(config)
         data["ground"] = ground
         # scales from each stage's cold guess (walk.predict with a start)
         step = walk.predict(config_from_data(data, config), out.parent / f"{out.name}_{stage}",
@@ -131,7 +146,7 @@ def level_first(config: Path, out: Path):
 
 def via_stride(config: Path, start: Solution, out: Path):
     """The step of ``config`` from the stride solved from ``start`` (see the docstring)."""
-    data = read_yaml(config)
+    data = config_data(config)
     data["task"] = "stride"
     transcription = dict(data.get("transcription") or {})
     transcription["nodes"] = 2 * int(transcription.get("nodes", 12))
@@ -205,7 +220,13 @@ def main(argv: list[str] | None = None) -> int:
                     help="a solution folder to start from as well (the 'from' start)")
     ap.add_argument("--polish", action="store_true",
                     help="only re-solve each current entry warm from itself (multipliers)")
+    ap.add_argument("--max-iterations", type=int, metavar="N",
+                    help="IPOPT's iteration limit of every solve (default: the configs')")
     args = ap.parse_args(argv)
+    if args.max_iterations is not None and args.max_iterations < 1:
+        ap.error(f"--max-iterations: expected a whole number >= 1, got {args.max_iterations}")
+    global MAX_ITERATIONS
+    MAX_ITERATIONS = args.max_iterations
     if args.starts and not set(args.starts.split(",")) <= set(STARTS):
         ap.error(f"--starts: expected names from {list(STARTS)}, got {args.starts!r}")
     rows = []
@@ -239,7 +260,8 @@ def main(argv: list[str] | None = None) -> int:
                 t0 = time.perf_counter()
                 out = Path(tmp) / start
                 if start == "cold":
-                    record(start, walk.run(load_config(config), out, log=sys.stdout, cold=True),
+                    record(start, walk.run(config_from_data(config_data(config), config), out,
+                                           log=sys.stdout, cold=True),
                            out, t0)
                 elif start == "library" and (dest / "solution.npz").is_file():
                     record(start, warm(config, Solution.load(dest), out), out, t0)
