@@ -72,17 +72,6 @@ def test_a_nearby_task_starts_from_the_library(library, tmp_path: Path,
     assert step.summary["effort"] == pytest.approx(cold.summary["effort"], rel=0.05)
 
 
-def test_any_gait_serves_a_far_task_of_the_same_model_and_feet(library, tmp_path: Path) -> None:
-    """A far task (no match) still gets the entry for what a reduced stage lacks; another
-    leading foot does not (its arms would swing the other way)."""
-    lib, _ = library
-    far = walk.build(load_config(_config(tmp_path, "far", speed=1.9)), None, log=None)
-    assert gait_library.nearest(far, lib) is None
-    assert gait_library.any_gait(far, lib) is not None
-    left = walk.build(load_config(_config(tmp_path, "left", leading="left")), None, log=None)
-    assert gait_library.any_gait(left, lib) is None
-
-
 def test_a_stair_starts_only_from_a_stair_of_a_near_rise(library) -> None:
     """A level gait is too far from a stair climb to start it; a stair entry starts stairs
     of a near rise, and only those; an entry's own ground is the same NLP wherever the

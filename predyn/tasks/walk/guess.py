@@ -149,18 +149,15 @@ def _share_spine(names: list[str], other: list[str],
     return keep + [(names.index(n), k, 1.0 / len(levels)) for n in levels]
 
 
-def guess_from(pred: WalkPrediction, other: Solution,  # noqa: ANN201 - a GuessProvider
-               rest: Solution | None = None):
+def guess_from(pred: WalkPrediction, other: Solution):  # noqa: ANN201 - a GuessProvider
     """A guess for ``pred`` from another model's solution: DOF and contact points by name.
 
-    DOF the other model lacks are 0, or follow ``rest`` (a solved step of this model,
-    stretched to the other's duration: e.g. the library gait's arms), and a trunk that
-    bends at one joint there (the sagittal model's ``l5s1_flexion``) bends equally at this
-    model's spine levels. The toe joints
-    of a model whose foot is rigid (the sagittal stage) are bent so that the toe tip does
-    not go below the metatarsals (:func:`settle_toes`), with speeds and accelerations from
-    central differences in time. Forces of points the other model lacks are 0; tau by
-    inverse dynamics of this model (:func:`complete_guess`).
+    DOF the other model lacks are 0 (the arms hanging), and a trunk that bends at one joint
+    there (the sagittal model's ``l5s1_flexion``) bends equally at this model's spine
+    levels. The toe joints of a model whose foot is rigid (the sagittal stage) are bent so
+    that the toe tip does not go below the metatarsals (:func:`settle_toes`), with speeds
+    and accelerations from central differences in time. Forces of points the other model
+    lacks are 0; tau by inverse dynamics of this model (:func:`complete_guess`).
     """
     names = pred.skeleton.dof_names
     rows = [(i, other.dof_names.index(n), 1.0) for i, n in enumerate(names)
@@ -173,19 +170,9 @@ def guess_from(pred: WalkPrediction, other: Solution,  # noqa: ANN201 - a GuessP
             and f"{side}_toe" in frames]
     T = float(other.t[-1])
 
-    filled = {i for i, _, _ in rows}
-    extra = [(i, rest.dof_names.index(n)) for i, n in enumerate(names)
-             if rest is not None and i not in filled and n in rest.dof_names
-             and not n.startswith("pelvis_") and "toe" not in n]
-    rest_guess = rest.resampled_guess(T) if extra else None
-
     def q_at(times: np.ndarray) -> tuple[np.ndarray, ...]:
         s = other.sample(np.clip(times, 0.0, T))
         q, v, a = (np.zeros((len(names), len(times))) for _ in range(3))
-        if extra:
-            r = rest_guess(np.clip(times, 0.0, T))
-            for i, k in extra:
-                q[i], v[i], a[i] = r["q"][k], r["v"][k], r["a"][k]
         for i, k, w in rows:
             q[i], v[i], a[i] = w * s["q"][k], w * s["v"][k], w * s["a"][k]
         return settle_toes(pred, q, toes), v, a, s

@@ -133,20 +133,6 @@ def nearest(pred: WalkPrediction, library: Path = LIBRARY, *,
     return min(scored, key=lambda p: p[0])[1] if scored else None
 
 
-def any_gait(pred: WalkPrediction, library: Path = LIBRARY) -> LibraryGait | None:
-    """An entry of the same model, contact points and leading foot whatever its speed, step,
-    subject and ground (the nearest when one matches), or None: a start for what a reduced
-    model's stage does not predict."""
-    gaits = entries(library)
-    near = nearest(pred, library, gaits=gaits)
-    if near is not None:
-        return near
-    frames = tuple(p.frame for p in pred.contact.points)
-    dofs = tuple(pred.skeleton.dof_names)
-    return next((g for g in gaits if g.contact_frames == frames and g.dof_names == dofs
-                 and g.leading == pred.config.leading), None)
-
-
 def library_guess(pred: WalkPrediction, gait: LibraryGait):  # noqa: ANN201 - GuessProvider
     """The entry's step stretched to the walk's step time (a warm start)."""
     return gait.solution.resampled_guess(pred.step_time)

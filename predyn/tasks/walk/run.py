@@ -658,12 +658,12 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
         first = solve_from(stage, kinematic_guess(stage), None, log)
         if first.converged:
             first.summary["contact_frames"] = [p.frame for p in stage.contact.points]
-            # what the sagittal model lacks (arms, neck, the frontal plane) from a solved
-            # gait of this model when the library has one: a cold 55-DOF walk from arms at
-            # rest finds a local optimum with the arms raised (docs/walking.md)
-            rest = gait_library.any_gait(pred) if (cfg.solver.initial_guess == "library"
-                                                   and not cold and not pred.is_stride) else None
-            guess = guess_from(pred, first, rest=rest.solution if rest else None)
+            # what the sagittal model lacks (arms, neck, the frontal plane) at rest, for a
+            # task the library does not match as for --cold: lent from another task's gait
+            # instead, the held solve of the weights from the pattern found a poor optimum
+            # at 0.85-0.95 m/s (measure 0.37-0.38 s against 0.155-0.164 s from rest;
+            # docs/walking.md, Initial guess)
+            guess = guess_from(pred, first)
             # (the title carries the start: see solve_from_library)
             pred.study.name = f"{pred.skeleton.nv}-DOF model from the sagittal stage"
         elif log is not None:
@@ -851,15 +851,15 @@ def arms_held_prediction(pred: WalkPrediction, out: Path | None,
 def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001
                           log: TextIO | None) -> Solution:
     """The walk from a guess that is not a solved gait of its task (the sagittal stage's
-    motion, the arms at rest or lent by another task's gait): solved first with the arms
-    held hanging (:data:`ARMS_HELD`, declared ranges) and priced dear
-    (:data:`HELD_ARM_PRICE`), then, warm from that, as the config says.
+    motion, the arms at rest): solved first with the arms held hanging (:data:`ARMS_HELD`,
+    declared ranges) and priced dear (:data:`HELD_ARM_PRICE`), then, warm from that, as the
+    config says.
 
     From such a start the 55-DOF iterates fling the arms and end in a poor optimum.
     Measured (docs/walking.md, Initial guess) on ``configs/walk.yaml --cold``, the arms at
     rest: unheld 198 iterations to 0.26147 s, the arms abducted to 93° and the feet 0.40 m
-    apart; held at :data:`HELD_ARM_PRICE`, then released, 42 + 28 iterations to 0.16797 s
-    (at 0.9 m/s, no library match, the entry's arms lent: 54 + 29). Nothing of the hold
+    apart; held at :data:`HELD_ARM_PRICE`, then released, 33 + 29 iterations to the
+    library entry's optimum (at 0.9 m/s, no library match: 51 + 31). Nothing of the hold
     stays in the problem. A held solve that does not converge is not a start: the walk is
     then solved from the guess directly.
     """
