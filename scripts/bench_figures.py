@@ -46,10 +46,9 @@ from predyn.viz.validation_plots import plot_validation  # noqa: E402
 LAYOUTS = ("fixed", "tight")
 
 
-def draw(folder: Path, pred, result: dict, out: Path, layout: str) -> float:  # noqa: ANN001
-    """Seconds to draw and write the gait figures and the validation figure into ``out``
-    with ``layout`` (one of :data:`LAYOUTS`)."""
-    cycle = Solution.load(folder / walk.CYCLE_DIR)
+def draw(cycle: Solution, pred, result: dict, out: Path, layout: str) -> float:  # noqa: ANN001
+    """Seconds to draw and write the gait figures of ``cycle`` and the validation figure
+    into ``out`` with ``layout`` (one of :data:`LAYOUTS`)."""
     plain = Figure.subplots_adjust
 
     def tight(fig: Figure, **_: object) -> None:
@@ -89,12 +88,13 @@ def main(argv: list[str] | None = None) -> int:
             ap.error(f"{folder}: not a walk of {args.config} (its summary names another)")
         pred = walk.build(cfg, None, log=None)
         result = compare_folder(folder, write=False)
+        cycle = Solution.load(folder / walk.CYCLE_DIR)
         walls: dict[str, list[float]] = {k: [] for k in LAYOUTS}
         for k in range(args.repeat):
             for layout in LAYOUTS:
                 out = Path(tmp) / f"{layout}_{k}"
                 out.mkdir()
-                walls[layout].append(draw(folder, pred, result, out, layout))
+                walls[layout].append(draw(cycle, pred, result, out, layout))
     rows = {k: {"median_s": statistics.median(v), "min_s": min(v), "max_s": max(v),
                 "runs_s": v} for k, v in walls.items()}
     ratio = rows["fixed"]["median_s"] / rows["tight"]["median_s"]

@@ -63,7 +63,8 @@ same session (e.g. ``--reference ipopt.mumps_permuting_scaling=7``).
 ``--ipopt NAME=VALUE`` adds an IPOPT option to every run (``solver.ipopt``; e.g.
 ``mumps_permuting_scaling=7``, the previous version's MUMPS permutation and scaling,
 or ``mumps_pivtol=1e-6``, the pivot tolerance of the version before). ``--set
-section.key=VALUE`` changes a config key of every run (VALUE as YAML; e.g.
+section.key=VALUE`` (or a top-level ``key=VALUE``, e.g. ``speed=0.9``) changes a config key
+of every run (VALUE as YAML; e.g.
 ``transcription.compile_derivatives=never``, the previous version's per-point derivatives in
 CasADi's SX machine). ``--probe``
 changes every run's solves the way a probe of docs/walking.md (Speed, tried and not kept)
@@ -602,7 +603,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeat", type=int, default=1,
                     help="runs of each, in turn; the median's figures are reported")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="sets",
-                    help="a config key of every run, section.key=VALUE (VALUE as YAML)")
+                    help="a config key of every run, section.key=VALUE or a top-level "
+                    "key=VALUE such as speed=0.9 (VALUE as YAML)")
     ap.add_argument("--probe", help="a change that was tried and not kept, or the previous "
                     "version, for every run: degenerate-hessian, stretched-multipliers=POWER, "
                     "fine-multipliers, free-anchors (module docstring)")
@@ -615,7 +617,7 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     starts = [s.strip() for s in args.starts.split(",") if s.strip()]
     ipopt = assignments(args.ipopt, "--ipopt", False, ap)
-    sets = assignments(args.sets, "--set", True, ap)
+    sets = assignments(args.sets, "--set", False, ap)
     reference = assignments(args.reference, "--reference", True, ap)
     ref_ipopt = {k.partition(".")[2]: v for k, v in reference.items() if k.startswith("ipopt.")}
     ref_sets = {k: v for k, v in reference.items() if not k.startswith("ipopt.")}
@@ -663,7 +665,8 @@ def main(argv: list[str] | None = None) -> int:
                         r = median_run(results)
                         r.update(config=base.name, nodes=n, start=name, reference=is_ref,
                                  ipopt=v_ipopt or None, sets=v_sets or None, probe=args.probe,
-                                 speed=speed if speed is not None else data.get("speed"),
+                                 speed=speed if speed is not None else v_sets.get(
+                                     "speed", data.get("speed")),
                                  task=label)
                         rows.append(r)
                         print(table([r]).splitlines()[-1], file=sys.stderr, flush=True)

@@ -195,12 +195,11 @@ def polish(name: str, config: Path, dest: Path) -> dict[str, object]:
             # from the entry builds the very NLP the multipliers belong to
             # (copy_solution: the model path relative to the entry's folder, not to the
             # temporary one it was solved in)
-            scales = copy_solution(dest, Path(tmp) / SCALES)
-            copy_solution(out, dest)
-            np.savez(dest / MULTIPLIERS, **step.multipliers)
             if (dest / SCALES).exists():
                 shutil.rmtree(dest / SCALES)
-            copy_solution(scales, dest / SCALES)
+            copy_solution(dest, dest / SCALES)
+            copy_solution(out, dest)
+            np.savez(dest / MULTIPLIERS, **step.multipliers)
     return row
 
 

@@ -29,10 +29,9 @@ def test_a_layout_is_drawn_as_named_and_the_figure_class_is_restored(
 
     monkeypatch.setattr(bench, "plot_gait", lambda cycle, out, *a: figure(out / "gait.png"))
     monkeypatch.setattr(bench, "plot_validation", lambda result, path: figure(path))
-    monkeypatch.setattr(bench.Solution, "load", staticmethod(lambda folder: None))
     monkeypatch.setattr(bench.walk, "foot_outlines", lambda pred: {})
     pred = SimpleNamespace(body_weight=700.0, config=SimpleNamespace(leading="right"))
-    seconds = bench.draw(tmp_path, pred, {}, tmp_path, layout)
+    seconds = bench.draw(None, pred, {}, tmp_path, layout)  # (plot_gait patched: no cycle)
     assert seconds > 0 and (tmp_path / "gait.png").is_file()
     assert (tmp_path / "validation.png").is_file()
     # the fixed margins as given; the tight layout's own, not 0.30

@@ -59,10 +59,7 @@ def copy_solution(src: str | Path, dest: str | Path) -> Path:
     """
     src, dest = Path(src), Path(dest)
     arrays = _read_arrays(src)
-    try:
-        meta = json.loads(str(arrays.pop("metadata")))
-    except (KeyError, ValueError):
-        raise InputError("expected JSON metadata", file=str(src / SOLUTION_FILE)) from None
+    meta = _pop_metadata(arrays, str(src / SOLUTION_FILE))
     model = _model_path(meta, src)
     meta.pop("model_relpath", None)
     if model:
@@ -246,14 +243,7 @@ class Solution:
         def fail(message: str) -> InputError:
             return InputError(message, file=file)
 
-        try:
-            meta = json.loads(str(arrays.pop("metadata")))
-        except KeyError:
-            raise fail("expected a 'metadata' entry") from None
-        except (json.JSONDecodeError, ValueError):
-            raise fail("expected JSON metadata") from None
-        if not isinstance(meta, dict):
-            raise fail("expected JSON metadata (a mapping)")
+        meta = _pop_metadata(arrays, file)
         for key in ("t", "q", "v", "a", "tau"):
             if key not in arrays:
                 raise fail(f"expected an array {key!r}")
@@ -316,6 +306,20 @@ def _read_arrays(folder: Path) -> dict[str, np.ndarray]:
     except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as exc:
         raise InputError(f"not a readable {SOLUTION_FILE} (truncated or corrupt: "
                          f"{_first_line(exc)})", file=str(path)) from None
+
+
+def _pop_metadata(arrays: dict[str, np.ndarray], file: str) -> dict[str, object]:
+    """The JSON metadata entry of a ``solution.npz``'s arrays, taken out of them; an
+    :class:`InputError` naming ``file`` when it is missing or not a JSON mapping."""
+    try:
+        meta = json.loads(str(arrays.pop("metadata")))
+    except KeyError:
+        raise InputError("expected a 'metadata' entry", file=file) from None
+    except (json.JSONDecodeError, ValueError):
+        raise InputError("expected JSON metadata", file=file) from None
+    if not isinstance(meta, dict):
+        raise InputError("expected JSON metadata (a mapping)", file=file)
+    return meta
 
 
 def _write_npz(folder: Path, arrays: dict[str, np.ndarray], metadata: dict[str, object],

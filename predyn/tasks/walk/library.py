@@ -124,12 +124,9 @@ def entries(library: Path = LIBRARY) -> list[LibraryGait]:
             if (f / "solution.npz").is_file() and (f / "summary.json").is_file()]
 
 
-def nearest(pred: WalkPrediction, library: Path = LIBRARY, *,
-            gaits: list[LibraryGait] | None = None) -> LibraryGait | None:
-    """The matching entry nearest to the walk's task, or None (``gaits``: the entries when
-    the caller has read them)."""
-    gaits = entries(library) if gaits is None else gaits
-    scored = [(d, g) for g in gaits if (d := g.distance(pred)) is not None]
+def nearest(pred: WalkPrediction, library: Path = LIBRARY) -> LibraryGait | None:
+    """The matching entry nearest to the walk's task, or None."""
+    scored = [(d, g) for g in entries(library) if (d := g.distance(pred)) is not None]
     return min(scored, key=lambda p: p[0])[1] if scored else None
 
 
