@@ -188,6 +188,12 @@ class Study:
         }
         if reg is not None:
             summary["midpoint_smoothing"] = reg_value
+        if not nlp.info.get("torque_bounds", True):
+            # the transcription did not impose the torque limits: how far past them (N m)
+            b = problem.bounds
+            tau = np.asarray(parts["tau"], float)
+            excess = np.maximum(tau - b.tau_upper[:, None], b.tau_lower[:, None] - tau)
+            summary["torque_limit_excess"] = float(max(0.0, np.max(excess, initial=0.0)))
         return Solution(
             t=parts["t"], q=parts["q"], v=parts["v"], a=parts["a"], tau=parts["tau"],
             dof_names=list(sk.dof_names), tau_names=problem.tau_names, controls=controls,
@@ -249,7 +255,8 @@ def _dynamics_residual(nlp: NLP, g: np.ndarray) -> float:
     if scale is None or "dynamics" not in nlp.constraint_groups:
         return float("nan")
     rows = nlp.constraint_groups["dynamics"]
-    return float(np.max(np.abs(np.asarray(g).reshape(-1)[rows] * scale)))
+    # (eliminated torques satisfy their rows by definition: a fully actuated body has none)
+    return float(np.max(np.abs(np.asarray(g).reshape(-1)[rows] * scale), initial=0.0))
 
 
 def _better(a: Solution, b: Solution) -> bool:

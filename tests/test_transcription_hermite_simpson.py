@@ -188,3 +188,63 @@ def test_compile_derivatives_takes_a_policy():
     assert HermiteSimpson(4, compile_derivatives="auto").compile_derivatives == "auto"
     with pytest.raises(ValueError, match="compile_derivatives must be one of"):
         HermiteSimpson(4, compile_derivatives="yes")
+
+
+@pytest.mark.parametrize("responses", [(), (0.76, 1.30)])
+def test_compressed_form_solves_the_same_problem_with_fewer_unknowns(
+        pendulum, true_motion, responses):
+    problem = _pendulum_problem(pendulum, true_motion, 1.79, responses)
+    nodes, nv = 30, pendulum.nv
+    full = HermiteSimpson(nodes)
+    comp = HermiteSimpson(nodes, compressed=True)
+    guess = interpolated_guess(problem)
+    n_full, n_comp = (t.transcribe(problem, guess) for t in (full, comp))
+    # the midpoint q and v are no unknowns, their Hermite rows no constraints
+    assert n_full.x.shape[0] - n_comp.x.shape[0] == 2 * nv * nodes
+    assert n_full.g.shape[0] - n_comp.g.shape[0] == 2 * nv * nodes
+    assert "midpoint_q" in n_full.constraint_groups
+    assert "midpoint_q" not in n_comp.constraint_groups
+    sols = [Study(problem, t, IpoptSolver(), log=None).solve() for t in (full, comp)]
+    assert all(s.converged for s in sols)
+    assert sols[1].objective == pytest.approx(sols[0].objective, rel=1e-6)
+    assert np.allclose(sols[1].q, sols[0].q, atol=1e-6)
+    # the unpacked midpoints are the Hermite condition's, and the motion is physical there
+    q, v, a = sols[1].q, sols[1].v, sols[1].a
+    h = 1.79 / nodes
+    qm = (q[:, 0:-1:2] + q[:, 2::2]) / 2 + h / 8 * (v[:, 0:-1:2] - v[:, 2::2])
+    vm = (v[:, 0:-1:2] + v[:, 2::2]) / 2 + h / 8 * (a[:, 0:-1:2] - a[:, 2::2])
+    assert np.allclose(q[:, 1::2], qm, atol=1e-12) and np.allclose(v[:, 1::2], vm, atol=1e-12)
+    assert sols[1].summary["dynamics_residual"] < 1e-8
+
+
+def test_compressed_form_needs_a_fixed_horizon(pendulum, true_motion):
+    problem = _pendulum_problem(pendulum, true_motion, 0.43)
+    free = Problem(problem.skeleton, Horizon.free(0.3, 0.6, 0.43), problem.measure,
+                   problem.constraints)
+    with pytest.raises(ValueError, match="fixed horizon"):
+        HermiteSimpson(10, compressed=True).transcribe(free, interpolated_guess(free))
+
+
+@pytest.mark.parametrize("compressed", [False, True])
+def test_eliminated_torques_solve_the_same_problem_with_fewer_unknowns(
+        pendulum, true_motion, compressed):
+    problem = _pendulum_problem(pendulum, true_motion, 1.79, (0.76, 1.30))
+    nodes, n_tau = 30, len(problem.actuated)
+    full = HermiteSimpson(nodes)
+    elim = HermiteSimpson(nodes, eliminate_torques=True, compressed=compressed)
+    guess = interpolated_guess(problem)
+    n_full, n_elim = (t.transcribe(problem, guess) for t in (full, elim))
+    points = 2 * nodes + 1
+    fewer = n_tau * points + (2 * pendulum.nv * nodes if compressed else 0)
+    assert n_full.x.shape[0] - n_elim.x.shape[0] == fewer
+    assert n_full.g.shape[0] - n_elim.g.shape[0] == fewer
+    sols = [Study(problem, t, IpoptSolver(), log=None).solve() for t in (full, elim)]
+    assert all(s.converged for s in sols)
+    assert sols[1].objective == pytest.approx(sols[0].objective, rel=1e-6)
+    assert np.allclose(sols[1].tau, sols[0].tau, atol=1e-5 * np.max(np.abs(sols[0].tau)))
+    # the reported torques are the inverse dynamics' (the pendulum: all of its rows)
+    g = pendulum.gravity_magnitude
+    s = sols[1]
+    assert np.allclose(s.tau[0], 0.0267 * s.a[0] + 0.5 * g * 0.2 * np.cos(s.q[0]), atol=1e-9)
+    assert s.summary["torque_limit_excess"] == 0.0
+    assert "torque_limit_excess" not in sols[0].summary

@@ -421,3 +421,25 @@ def test_a_limited_memory_walk_builds_no_hessian(tmp_path: Path) -> None:
     assert nlp.info["hess_lag"] is None and nlp.info["jac_g"] is not None
     assert walk.build(load_config(_config(tmp_path)), tmp_path / "o2",
                       log=None).study.transcription.block_hessian  # (the exact Hessian's)
+
+
+def test_fewer_unknowns_per_point_from_the_config(tmp_path: Path) -> None:
+    """``transcription.eliminate_torques`` and ``compressed`` reach the transcription: the
+    walk's NLP loses n_tau unknowns and rows per point (only the pelvis's rows of the
+    equations of motion stay) and 2 nv per interval (the midpoint states)."""
+    base = {"nodes": NODES}
+    shipped = load_config(_config(tmp_path, transcription=base))
+    reduced = load_config(write_config(tmp_path, sagittal_walk_data(
+        NODES, transcription={**base, "eliminate_torques": True, "compressed": True}),
+        "reduced.yaml"))
+    nlps = []
+    for cfg in (shipped, reduced):
+        pred = walk.build(cfg, None, log=None)
+        nlps.append(pred.study.transcription.transcribe(pred.problem,
+                                                        walk.kinematic_guess(pred)))
+    n_tau, nv, points = len(pred.problem.actuated), pred.problem.nv, 2 * NODES + 1
+    fewer = n_tau * points + 2 * nv * NODES
+    assert nlps[0].x.shape[0] - nlps[1].x.shape[0] == fewer
+    assert nlps[0].g.shape[0] - nlps[1].g.shape[0] == fewer
+    dyn = nlps[1].constraint_groups["dynamics"]
+    assert dyn.stop - dyn.start == (nv - n_tau) * points

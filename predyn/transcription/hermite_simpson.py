@@ -60,6 +60,32 @@ def interpolate_quadratic(t: np.ndarray, point_times: np.ndarray, y: np.ndarray)
     return y0 * (1 - r) * (1 - 2 * r) + ym * 4 * r * (1 - r) + y1 * r * (2 * r - 1)
 
 
+def hermite_midpoints(x: ca.MX | np.ndarray, xdot: ca.MX | np.ndarray,
+                      h: np.ndarray) -> ca.MX | np.ndarray:
+    """x_{k+1/2} = (x_k + x_{k+1}) / 2 + h_k / 8 (xdot_k - xdot_{k+1}) from (n, N+1) node
+    values: the Hermite condition, which compressed Hermite-Simpson makes the midpoint's
+    definition rather than a constraint."""
+    if isinstance(x, np.ndarray) and isinstance(xdot, np.ndarray):
+        return (x[:, :-1] + x[:, 1:]) / 2 + h[None, :] / 8 * (xdot[:, :-1] - xdot[:, 1:])
+    hn = ca.repmat(ca.DM(h).T, x.shape[0], 1)
+    return (x[:, :-1] + x[:, 1:]) / 2 + hn / 8 * (xdot[:, :-1] - xdot[:, 1:])
+
+
+def _with_midpoints(nodes: ca.MX, mids: ca.MX) -> ca.MX:
+    """The (n, 2N+1) matrix of node and midpoint columns, interleaved."""
+    N = mids.shape[1]
+    cols = []
+    for k in range(N):
+        cols += [nodes[:, k], mids[:, k]]
+    return ca.horzcat(*cols, nodes[:, N])
+
+
+def _interleave(nodes: np.ndarray, mids: np.ndarray) -> np.ndarray:
+    out = np.empty((nodes.shape[0], 2 * mids.shape[1] + 1))
+    out[:, ::2], out[:, 1::2] = nodes, mids
+    return out
+
+
 def _locate(t: np.ndarray, point_times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     t = np.atleast_1d(np.asarray(t, dtype=float))
     nodes = point_times[::2]
@@ -110,7 +136,8 @@ class _Builder(SymbolicTrajectory):
                  mesh: tuple[np.ndarray, np.ndarray], scaling: bool = True,
                  midpoint_controls: str = "free", torque_scale_floor: float = 1e-3,
                  scale_from: dict[str, np.ndarray] | None = None,
-                 weight_from: dict[str, np.ndarray] | None = None):
+                 weight_from: dict[str, np.ndarray] | None = None,
+                 compressed: bool = False, eliminate_torques: bool = False):
         self.problem = problem
         self.N = nodes
         self.n_points = 2 * nodes + 1
@@ -156,12 +183,37 @@ class _Builder(SymbolicTrajectory):
         self.tau_weight_scale = (self.tau_scale if weight_from is None
                                  else torque_scale(weight_from))
         self.tau_limits = problem.tau_limits
-        self.q = self._matrix("q", guess["q"], b.q_lower, b.q_upper, self.q_scale)
-        self.v = self._matrix("v", guess["v"], b.v_lower, b.v_upper, self.v_scale)
-        self.a = self._matrix("a", guess["a"], b.a_lower, b.a_upper, self.a_scale)
-        fixed_tau = np.repeat((b.tau_lower == b.tau_upper)[:, None], M, axis=1)
-        self.tau = self._matrix("tau", guess["tau"], b.tau_lower, b.tau_upper, self.tau_scale,
-                                self._linear_midpoints(fixed_tau) if linear else None)
+        #: the midpoint states are the Hermite condition's expressions (HermiteSimpson)
+        self.compressed = compressed
+        if compressed:
+            if problem.horizon.is_free:
+                raise ValueError("compressed Hermite-Simpson needs a fixed horizon (its "
+                                 "midpoint states are linear in the unknowns only then)")
+            q_nodes = self._node_matrix("q", guess["q"], b.q_lower, b.q_upper, self.q_scale)
+            v_nodes = self._node_matrix("v", guess["v"], b.v_lower, b.v_upper, self.v_scale)
+            self.a = self._matrix("a", guess["a"], b.a_lower, b.a_upper, self.a_scale)
+            h = np.diff(self.mesh_c[::2])
+            self.q = _with_midpoints(q_nodes, hermite_midpoints(q_nodes, v_nodes, h))
+            self.v = _with_midpoints(v_nodes, hermite_midpoints(v_nodes, self.a[:, ::2], h))
+        else:
+            self.q = self._matrix("q", guess["q"], b.q_lower, b.q_upper, self.q_scale)
+            self.v = self._matrix("v", guess["v"], b.v_lower, b.v_upper, self.v_scale)
+            self.a = self._matrix("a", guess["a"], b.a_lower, b.a_upper, self.a_scale)
+        #: the torques are expressions of the inverse dynamics (HermiteSimpson), set by
+        #: the transcription once the force elements' generalized forces exist
+        self.eliminate_torques = eliminate_torques
+        if eliminate_torques:
+            if linear:
+                raise ValueError("eliminated torques need midpoint_controls='free' (their "
+                                 "midpoints are the dynamics' values, not their nodes' mean)")
+            if np.any(b.tau_lower == b.tau_upper):
+                raise ValueError("eliminated torques cannot be fixed by their bounds")
+            self.tau = None
+        else:
+            fixed_tau = np.repeat((b.tau_lower == b.tau_upper)[:, None], M, axis=1)
+            self.tau = self._matrix("tau", guess["tau"], b.tau_lower, b.tau_upper,
+                                    self.tau_scale,
+                                    self._linear_midpoints(fixed_tau) if linear else None)
         self.controls = {}
         point_times = self.mesh_c + self.mesh_d * problem.horizon.guess
         for element in problem.forces:
@@ -234,6 +286,19 @@ class _Builder(SymbolicTrajectory):
         self._vars.append((name, sym, pick(lo), pick(hi), pick(g), pick(sc)))
         self.expanders[name] = (P / pick(sc)[None, :], (n, M))
         return ca.reshape(ca.mtimes(ca.DM(ca.sparsify(ca.DM(P))), sym), n, M)
+
+    def _node_matrix(self, name: str, guess: np.ndarray, lower: np.ndarray,
+                     upper: np.ndarray, scale: np.ndarray) -> ca.MX:
+        """The (n, N+1) matrix of one kind of unknown at the nodes only (``compressed``):
+        its bounds hold there; the midpoints are expressions (``hermite_midpoints``)."""
+        n = len(scale)
+        sc = np.repeat(np.asarray(scale, float).reshape(n, 1), self.N + 1, axis=1)
+        bound = lambda x: np.broadcast_to(  # noqa: E731
+            np.asarray(x, float).reshape(n, -1), (n, self.n_points))[:, ::2] / sc
+        g = np.asarray(guess, float).reshape(n, self.n_points)[:, ::2] / sc
+        sym = ca.MX.sym(name, n, self.N + 1)
+        self._vars.append((name, sym, bound(lower), bound(upper), g, sc))
+        return sym * ca.DM(sc)
 
     def add_variable(self, name, n, *, lower, upper, guess, scale=1.0):
         sym = ca.MX.sym(name, n, 1)
@@ -363,6 +428,25 @@ class HermiteSimpson(Transcription):
             depends on the problem alone (a walk's kinematic pattern) makes the NLP's
             optimum the same from every start: a cold solve, a warm start from a library
             gait and a sweep's point then solve one problem.
+        compressed: compressed Hermite-Simpson (fixed horizon only): the midpoint states are
+            not unknowns but the Hermite condition's expressions of their nodes,
+            x_{k+1/2} = (x_k + x_{k+1}) / 2 + h/8 (xdot_k - xdot_{k+1}), so the NLP loses
+            2 nv unknowns and 2 nv rows per interval and has the same trajectories, except
+            that the state bounds (joint ranges) hold at the nodes only: a midpoint may pass
+            a bound by what the cubic bulges between its nodes. The KKT system IPOPT
+            factorizes shrinks by a quarter, but its factor does not (its midpoint
+            dynamics couple each interval's nodes densely): alone, no faster on the
+            55-DOF walk (``scripts/kkt_reduction.py``, docs/walking.md, Speed).
+        eliminate_torques: the joint torques are not unknowns but the expressions
+            tau = (f(q, v, a) - sum_e Q_e(q, u))_actuated of the inverse dynamics, so only
+            the unactuated rows of the equations of motion stay constraints: the NLP
+            loses n_tau unknowns and n_tau rows at every point, the same trajectories
+            except that the torque limits are not imposed (the measure keeps torques far
+            from them on the walks; the summary's ``torque_limit_excess`` says by how
+            much, in N m, a solution passed them). The KKT system's factor shrinks by a
+            third on the 55-DOF walk, but with the midpoint smoothing on (a sum of squares
+            of the inverse dynamics' differences then) IPOPT perturbs its Hessian in
+            almost every iteration (docs/walking.md, Speed).
     """
 
     def __init__(self, nodes: int = 40, scaling: bool = True, midpoint_controls: str = "free",
@@ -371,7 +455,8 @@ class HermiteSimpson(Transcription):
                  torque_scale_floor: float = 1e-3,
                  scale_guess: GuessProvider | None = None,
                  weight_guess: GuessProvider | None = None,
-                 compile_derivatives: str = "never", log: TextIO | None = None):
+                 compile_derivatives: str = "never", log: TextIO | None = None,
+                 compressed: bool = False, eliminate_torques: bool = False):
         if nodes < 1:
             raise ValueError("nodes must be >= 1")
         if midpoint_controls not in ("free", "linear"):
@@ -396,6 +481,8 @@ class HermiteSimpson(Transcription):
         self.torque_scale_floor = float(torque_scale_floor)
         self.scale_guess = scale_guess
         self.weight_guess = weight_guess
+        self.compressed = bool(compressed)
+        self.eliminate_torques = bool(eliminate_torques)
 
     def mesh(self, problem: Problem) -> tuple[np.ndarray, np.ndarray]:
         """Point times t_j = c_j + d_j T of the 2N+1 collocation points.
@@ -437,23 +524,32 @@ class HermiteSimpson(Transcription):
                         self.midpoint_controls, self.torque_scale_floor,
                         scale_from=None if scale_guess is None else scale_guess(times),
                         weight_from=(None if self.weight_guess is None
-                                     else self.weight_guess(times)))
+                                     else self.weight_guess(times)),
+                        compressed=self.compressed,
+                        eliminate_torques=self.eliminate_torques)
         N, M = self.nodes, traj.n_points
         nodes_k, mids, nodes_k1 = list(range(0, M - 1, 2)), list(range(1, M, 2)), \
             list(range(2, M, 2))
 
         # Equations of motion at every point, scaled by the torque scale of each DOF.
-        tau_full = ca.MX.zeros(traj.nv, M)
-        B = np.zeros((traj.nv, traj.n_tau))
-        B[problem.actuated, np.arange(traj.n_tau)] = 1.0
-        if traj.n_tau:
-            tau_full = ca.mtimes(ca.DM(B), traj.tau)
+        applied = ca.MX.zeros(traj.nv, M)
         for element in problem.forces:
-            tau_full = tau_full + element.generalized_force(traj, traj.controls[element.name])
+            applied = applied + element.generalized_force(traj, traj.controls[element.name])
         idf = problem.dynamics.map(M)
-        eom = idf(traj.q, traj.v, traj.a) - tau_full
         eom_scale = self._eom_scale(problem, traj) if self.scaling else np.ones(traj.nv)
-        traj.add_constraint("dynamics", eom / ca.DM(np.repeat(eom_scale[:, None], M, axis=1)),
+        if traj.eliminate_torques:
+            # tau = ID(q, v, a) - sum_e Q_e on the actuated rows; the unactuated rows stay
+            residual = idf(traj.q, traj.v, traj.a) - applied
+            traj.tau = residual[list(map(int, problem.actuated)), :]
+            rows = np.setdiff1d(np.arange(traj.nv), problem.actuated)
+            eom, eom_scale = residual[list(map(int, rows)), :], eom_scale[rows]
+        else:
+            B = np.zeros((traj.nv, traj.n_tau))
+            B[problem.actuated, np.arange(traj.n_tau)] = 1.0
+            tau_full = ca.mtimes(ca.DM(B), traj.tau) if traj.n_tau else 0
+            eom = idf(traj.q, traj.v, traj.a) - applied - tau_full
+        traj.add_constraint("dynamics",
+                            eom / ca.DM(np.repeat(eom_scale[:, None], M, axis=1)),
                             lower=0.0, upper=0.0)
 
         # Collocation: Simpson defects and Hermite midpoints for x = (q, v), xdot = (v, a).
@@ -466,8 +562,10 @@ class HermiteSimpson(Transcription):
             fk, fm, f1 = xd[:, nodes_k], xd[:, mids], xd[:, nodes_k1]
             traj.add_constraint(f"collocation_{label}",
                                 (x1 - xk - h / 6 * (fk + 4 * fm + f1)) / scm, lower=0, upper=0)
-            traj.add_constraint(f"midpoint_{label}",
-                                (xm - (xk + x1) / 2 - h / 8 * (fk - f1)) / scm, lower=0, upper=0)
+            if not traj.compressed:  # (compressed: the midpoints are this row's solution)
+                traj.add_constraint(f"midpoint_{label}",
+                                    (xm - (xk + x1) / 2 - h / 8 * (fk - f1)) / scm,
+                                    lower=0, upper=0)
 
         for element in problem.forces:
             element.impose(traj, traj.controls[element.name])
@@ -502,6 +600,9 @@ class HermiteSimpson(Transcription):
             o += sym.numel()
         is_free = problem.horizon.is_free
         expanders = traj.expanders
+        compressed = traj.compressed
+        h_nodes = np.diff(mesh_c[::2])
+        tau_of = ca.Function("tau", [x], [traj.tau]) if traj.eliminate_torques else None
 
         def unpack(w: np.ndarray) -> dict[str, np.ndarray]:
             phys = np.asarray(w, float).reshape(-1) * xscale
@@ -513,6 +614,12 @@ class HermiteSimpson(Transcription):
                     out[name] = (P @ part).reshape(full, order="F")
                 else:
                     out[name] = part.reshape(shape, order="F")
+            if compressed:
+                q, v, a = out["q"], out["v"], out["a"]
+                out["q"] = _interleave(q, hermite_midpoints(q, v, h_nodes))
+                out["v"] = _interleave(v, hermite_midpoints(v, a[:, ::2], h_nodes))
+            if tau_of is not None:
+                out["tau"] = np.asarray(tau_of(np.asarray(w, float).reshape(-1)), float)
             T = float(out["final_time"][0, 0]) if is_free else problem.horizon.guess
             out["final_time"] = T
             out["t"] = mesh_c + mesh_d * T
@@ -529,7 +636,7 @@ class HermiteSimpson(Transcription):
                    info={"nodes": N, "points": M, "n_variables": int(x.shape[0]),
                          "n_constraints": int(g.shape[0]), "objective_nominal": nominal,
                          "eom_scale_flat": np.tile(eom_scale, M), "hess_lag": hess_lag,
-                         "jac_g": jac_g,
+                         "jac_g": jac_g, "torque_bounds": not traj.eliminate_torques,
                          "regularization": None if smoothing is None else ca.Function(
                              "midpoint_smoothing", [x], [self.midpoint_smoothing * smoothing])})
 

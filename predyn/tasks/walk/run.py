@@ -346,6 +346,9 @@ def build(cfg: WalkConfig, out: Path | None = None,
                                           torque_scale_floor=cfg.transcription.torque_scale_floor,
                                           compile_derivatives=(
                                               cfg.transcription.compile_derivatives),
+                                          compressed=cfg.transcription.compressed,
+                                          eliminate_torques=(
+                                              cfg.transcription.eliminate_torques),
                                           log=log),
                   IpoptSolver(tolerance=s.tolerance, max_iterations=s.max_iterations,
                               hessian=s.hessian, progress_every=s.progress_every if log else 0,

@@ -180,6 +180,13 @@ class WalkTranscriptionConfig(TranscriptionConfigBase):
     #: mesh refinement: solve on this many intervals first (from the config's start), then
     #: on ``nodes`` warm from that solution (None: on ``nodes`` at once; docs/walking.md)
     first_nodes: Annotated[Count, Field(ge=4, le=200)] | None = None
+    #: compressed Hermite-Simpson: the midpoint states are expressions of their nodes, not
+    #: unknowns (HermiteSimpson's compressed; joint ranges then hold at the nodes only)
+    compressed: Flag = False
+    #: the joint torques as the inverse dynamics' expressions, not unknowns: only the
+    #: unactuated rows of the equations of motion stay constraints, the torque limits are
+    #: not imposed (HermiteSimpson's eliminate_torques; docs/walking.md, Speed)
+    eliminate_torques: Flag = False
 
 
 class WalkSolverConfig(SolverConfigBase):
