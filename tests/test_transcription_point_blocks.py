@@ -196,3 +196,38 @@ def test_auto_above_its_limit_uses_only_the_libraries_the_cache_has(tmp_path,
     J_ref = ca.Function("ref", [x], [ca.jacobian(g, x)])(x0).full()
     assert np.max(np.abs(jac(x0, np.zeros(0))[1].full() - J_ref)) <= 1e-12 * np.max(
         np.abs(J_ref))
+
+
+def test_gauss_newton_term_drops_only_its_curvature_through_the_calls() -> None:
+    """With ``gauss_newton`` a sum of squares r(y)'r(y) of the calls' outputs, the Hessian
+    is the exact one less that term's 2 sum_k r_k d2 r_k / dx2 (2 J_r' J_r left of it); a
+    term that does not pass through the calls is left exact."""
+    x, f, g = _nlp()
+    two, _ = _per_point_functions()
+    Q = ca.reshape(x[:3 * M], 3, M) * ca.repmat(ca.DM(np.linspace(0.5, 2.0, 3)), 1, M)
+    F = ca.reshape(x[3 * M:5 * M], 2, M)
+    _, e = two.map(M)(Q, F)
+    r = ca.vec(e)[1:] - ca.vec(e)[:-1]  # differences of a call's output, as the smoothing
+    sq = ca.sumsqr(r)
+    x0, lam_g = _point(x.shape[0]), _point(g.shape[0], 2)
+    total = f + sq
+
+    def hessian(gauss_newton: ca.MX | None) -> np.ndarray:
+        _, hess = point_blocks.derivative_functions(x, total, g, gauss_newton=gauss_newton)
+        return ca.densify(hess(x0, np.zeros(0), 1.0, lam_g)).full()
+
+    exact = ca.Function("h", [x], [ca.triu(ca.hessian(total + ca.dot(ca.DM(lam_g), g),
+                                                      x)[0])])(x0).full()
+    r_val = ca.Function("r", [x], [r])(x0).full().ravel()
+    curvature = sum(r_val[k] * ca.Function("h", [x], [ca.hessian(r[k], x)[0]])(x0).full()
+                    for k in range(r_val.size))
+    gn_ref = np.triu(np.triu(exact) + np.triu(exact, 1).T - 2 * curvature)
+    assert np.max(np.abs(hessian(None) - exact)) <= 1e-10 * np.max(np.abs(exact))
+    got = hessian(sq)
+    assert np.max(np.abs(got - gn_ref)) <= 1e-10 * np.max(np.abs(exact))
+    assert np.max(np.abs(got - exact)) > 1e-3 * np.max(np.abs(exact))  # it did change
+    # a sum of squares of the unknowns alone: its Gauss-Newton model is itself
+    plain = ca.sumsqr(x[3 * M:5 * M])
+    _, hess = point_blocks.derivative_functions(x, total, g, gauss_newton=plain)
+    assert np.allclose(ca.densify(hess(x0, np.zeros(0), 1.0, lam_g)).full(), exact,
+                       rtol=0, atol=1e-10 * np.max(np.abs(exact)))

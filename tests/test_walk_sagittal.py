@@ -7,10 +7,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 import pytest
 
 from predyn.config import load_config
+from predyn.errors import ConfigError
 from predyn.solution import Solution
 from predyn.tasks.walk import run as walk
 from predyn.tasks.walk import summary as walk_summary
@@ -443,3 +445,33 @@ def test_fewer_unknowns_per_point_from_the_config(tmp_path: Path) -> None:
     assert nlps[0].g.shape[0] - nlps[1].g.shape[0] == fewer
     dyn = nlps[1].constraint_groups["dynamics"]
     assert dyn.stop - dyn.start == (nv - n_tau) * points
+
+
+def test_eliminated_torques_with_linear_midpoints_is_a_config_error(tmp_path: Path) -> None:
+    path = write_config(tmp_path, sagittal_walk_data(NODES, transcription={
+        "nodes": NODES, "eliminate_torques": True, "midpoint_controls": "linear"}))
+    with pytest.raises(ConfigError, match="midpoint_controls: free") as err:
+        load_config(path)
+    assert str(path) in str(err.value) and "transcription" in str(err.value)
+
+
+@pytest.mark.parametrize("smoothing", [1.0, 0.0])
+def test_eliminated_torques_take_the_smoothing_s_gauss_newton_hessian(
+        tmp_path: Path, smoothing: float) -> None:
+    """With eliminated torques the midpoint smoothing squares differences of the inverse
+    dynamics, and the assembled Hessian leaves out their curvature through the dynamics
+    (docs/walking.md, Speed): it then differs from CasADi's exact Hessian; without the
+    smoothing it is the exact one."""
+    cfg = load_config(write_config(tmp_path, sagittal_walk_data(6, transcription={
+        "nodes": 6, "eliminate_torques": True, "midpoint_smoothing": smoothing})))
+    pred = walk.build(cfg, None, log=None)
+    nlp = pred.study.transcription.transcribe(pred.problem, walk.kinematic_guess(pred))
+    rng = np.random.default_rng(0)
+    x = np.asarray(nlp.x0, float) + 0.01 * rng.standard_normal(nlp.x.shape[0])
+    lam = rng.standard_normal(nlp.g.shape[0])
+    got = ca.densify(nlp.info["hess_lag"](x, ca.DM(0, 1), 1.0, lam)).full()
+    lagrangian = nlp.f + ca.dot(ca.DM(lam), nlp.g)
+    exact = ca.densify(ca.Function("h", [nlp.x], [ca.triu(ca.hessian(lagrangian, nlp.x)[0])])(
+        x)).full()
+    off = np.max(np.abs(got - exact)) / np.max(np.abs(exact))
+    assert (off > 1e-6) if smoothing else (off < 1e-10)

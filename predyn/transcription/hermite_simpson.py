@@ -444,9 +444,10 @@ class HermiteSimpson(Transcription):
             except that the torque limits are not imposed (the measure keeps torques far
             from them on the walks; the summary's ``torque_limit_excess`` says by how
             much, in N m, a solution passed them). The KKT system's factor shrinks by a
-            third on the 55-DOF walk, but with the midpoint smoothing on (a sum of squares
-            of the inverse dynamics' differences then) IPOPT perturbs its Hessian in
-            almost every iteration (docs/walking.md, Speed).
+            third on the 55-DOF walk. The midpoint smoothing then squares differences of the
+            inverse dynamics: its Hessian is its Gauss-Newton model (the curvature through
+            the dynamics left out; exact smoothing made IPOPT perturb its Hessian in almost
+            every iteration of the sagittal walk: docs/walking.md, Speed).
     """
 
     def __init__(self, nodes: int = 40, scaling: bool = True, midpoint_controls: str = "free",
@@ -626,10 +627,16 @@ class HermiteSimpson(Transcription):
             return out
 
         log = self.log
+        # With eliminated torques the smoothing squares differences of the inverse
+        # dynamics, whose curvature made IPOPT perturb its Hessian in almost every
+        # iteration: the Hessian takes its Gauss-Newton model (exact for unknown torques).
+        gn = (self.midpoint_smoothing * smoothing
+              if smoothing is not None and traj.eliminate_torques else None)
         jac_g, hess_lag = point_blocks.derivative_functions(
             x, f, g, jacobian=self.block_jacobian, hessian=self.block_hessian,
             compiled=self.compile_derivatives,
-            report=None if log is None else lambda line: print(line, file=log, flush=True))
+            report=None if log is None else lambda line: print(line, file=log, flush=True),
+            gauss_newton=gn)
         expandable = not any(problem.dynamics.is_a(kind) for kind in ("External",))
         return NLP(x=x, f=f, g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, x0=x0,
                    constraint_groups=groups, unpack=unpack, expandable=expandable,

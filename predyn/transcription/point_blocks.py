@@ -398,6 +398,7 @@ def _slices(calls: list[_Call], size) -> list[slice]:  # noqa: ANN001 - size of 
 def derivative_functions(x: ca.MX, f: ca.MX, g: ca.MX, jacobian: bool = True,
                          hessian: bool = True, compiled: CompilePolicy = "never",
                          report: Callable[[str], None] | None = None,
+                         gauss_newton: ca.MX | None = None,
                          ) -> tuple[ca.Function | None, ca.Function | None]:
     """(``jac_g``, ``hess_lag``) of the NLP (x, f, g) assembled from per-point blocks
     (module docstring), as IPOPT takes them: ``jac_g(x, p) -> (g, jac_g_x)`` and
@@ -407,8 +408,12 @@ def derivative_functions(x: ca.MX, f: ca.MX, g: ca.MX, jacobian: bool = True,
 
     ``compiled``: when the per-point derivatives run as compiled C (module docstring; where
     the compiler fails, they stay SX). ``report``: told, before it starts, of each
-    compilation (not of a library found in the cache)."""
-    lifted = _lift(x, [f, g]) if (jacobian or hessian) else None
+    compilation (not of a library found in the cache). ``gauss_newton``: a term of f whose
+    curvature through the mapped calls the Hessian leaves out (its gradient is taken out
+    of the calls' weights mu_c, its curvature in y kept): for a sum of squares of the
+    calls' outputs, the Gauss-Newton model of it, exact where it does not depend on them."""
+    exprs = [f, g] if gauss_newton is None else [f, g, gauss_newton]
+    lifted = _lift(x, exprs) if (jacobian or hessian) else None
     if lifted is None:
         return None, None
     nx = x.shape[0]
@@ -452,7 +457,11 @@ def derivative_functions(x: ca.MX, f: ca.MX, g: ca.MX, jacobian: bool = True,
         z = ca.MX.sym("z", nx + ny)
         lag_z = ca.substitute([lagrangian], [x, lifted.y], [z[:nx], z[nx:]])[0]
         H_zz, grad_z = ca.hessian(lag_z, z)
-        light = ca.Function("light_lagrangian", [z, lam_f, lam_g], [H_zz, grad_z[nx:]])
+        mu_z = grad_z[nx:]
+        if gauss_newton is not None:
+            gn_z = ca.substitute([lam_f * lifted.exprs[2]], [x, lifted.y], [z[:nx], z[nx:]])[0]
+            mu_z = mu_z - ca.gradient(gn_z, z)[nx:]
+        light = ca.Function("light_lagrangian", [z, lam_f, lam_g], [H_zz, mu_z])
         Hzz, mu = light(ca.vertcat(xs, y), lam_f, lam_g)
         Z = ca.vertcat(ca.MX(ca.DM.eye(nx)), ca.mtimes(ca.diagcat(*D), U))  # [I; dy/dx]
         B = ca.diagcat(*[_hessian_blocks(call, vals, mu[sl], use_c, report)

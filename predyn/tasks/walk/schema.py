@@ -188,6 +188,13 @@ class WalkTranscriptionConfig(TranscriptionConfigBase):
     #: not imposed (HermiteSimpson's eliminate_torques; docs/walking.md, Speed)
     eliminate_torques: Flag = False
 
+    @model_validator(mode="after")
+    def _torques_of_their_own(self) -> WalkTranscriptionConfig:
+        if self.eliminate_torques and self.midpoint_controls == "linear":
+            raise ValueError("eliminate_torques needs midpoint_controls: free (an eliminated "
+                             "torque's midpoint is the dynamics' value, not its nodes' mean)")
+        return self
+
 
 class WalkSolverConfig(SolverConfigBase):
     """The shared solver keys, with a walk's defaults (tolerance 1e-6, at most 1000
