@@ -98,6 +98,12 @@ choice without the rows of the set before kept first (docs/walking.md, Contact a
 solve (the arms held, ``walk.solve_arms_held_first``), so that the fine mesh's solve
 releases the arms (``--set transcription.nodes=24 --set transcription.first_nodes=12
 --probe held-coarse=12``; docs/walking.md, Speed).
+With ``transcription.eliminate_torques`` (docs/walking.md, Speed, "Fewer unknowns per
+point"): ``exact-smoothing`` gives IPOPT the midpoint smoothing's exact Hessian instead of
+its Gauss-Newton model (the first form); ``gauss-newton-objective`` takes the Gauss-Newton
+model of the whole objective (its curvature through the dynamics left out);
+``tau-prox=C`` adds C J_tau' J_tau to the Hessian only (J_tau the scaled torques' Jacobian:
+the Gauss-Newton model of C/2 sum (tau/s)^2, which neither f nor its gradient has).
 
 Ratios against a reference of the same run: ``library`` / ``cold`` and ``+mult`` / ``-mult``
 (iterations and wall). Prints a table and, last, one JSON line with every figure.
@@ -234,7 +240,8 @@ def child(spec: dict) -> dict:
 #: ``--probe`` names (docs/walking.md, Speed: tried and not kept)
 PROBES = ("degenerate-hessian", "stretched-multipliers", "fine-multipliers", "free-anchors",
           "distal-stiffness", "expand", "casadi-jacobian", "unheld-arms", "held-at-own-price",
-          "kinematic-scales", "in-order-rows", "pivot-only-rows", "held-coarse")
+          "kinematic-scales", "in-order-rows", "pivot-only-rows", "held-coarse",
+          "exact-smoothing", "gauss-newton-objective", "tau-prox")
 #: ``distal-stiffness``'s DOF: the nearly flat directions of the reduced Hessian at the
 #: library entry (``scripts/curvature_walk.py --at library``): forearm, wrist and head,
 #: which have damping only
@@ -420,6 +427,39 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
             return plain_solve(solver, casadi_jacobian(nlp), lam_x0, lam_g0)
 
         solver_cls.solve = with_casadi_jacobian
+    elif name in ("exact-smoothing", "gauss-newton-objective", "tau-prox"):
+        import casadi as ca
+        import numpy as np
+
+        from predyn.transcription import hermite_simpson, point_blocks
+
+        plain_derivatives = point_blocks.derivative_functions
+        plain_smoothing = hermite_simpson.HermiteSimpson._smoothing
+        built: dict[str, object] = {}
+
+        def smoothing(problem, traj):  # noqa: ANN001, ANN202 - keeps the trajectory
+            built["traj"] = traj
+            return plain_smoothing(problem, traj)
+
+        def derivative_functions(x, f, g, **kw):  # noqa: ANN001, ANN003, ANN202
+            traj = built.get("traj")
+            if traj is None or not traj.eliminate_torques:
+                return plain_derivatives(x, f, g, **kw)
+            if name == "exact-smoothing":
+                kw["gauss_newton"] = None
+            elif name == "gauss-newton-objective":
+                kw["gauss_newton"] = f
+            else:
+                scale = np.repeat(np.asarray(traj.tau_scale, float)[:, None],
+                                  traj.n_points, axis=1)
+                extra = 0.5 * float(value) * ca.sumsqr(traj.tau / ca.DM(scale))
+                gn = kw.get("gauss_newton")
+                kw["gauss_newton"] = extra if gn is None else gn + extra
+                f = f + extra  # (in the Hessian only: the NLP's f is the transcription's)
+            return plain_derivatives(x, f, g, **kw)
+
+        hermite_simpson.HermiteSimpson._smoothing = staticmethod(smoothing)
+        point_blocks.derivative_functions = derivative_functions
     else:
         raise ValueError(f"--probe: expected one of {PROBES}, got {probe!r}")
 

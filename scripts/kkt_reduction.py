@@ -41,7 +41,6 @@ import argparse
 import dataclasses
 import json
 import os
-import re
 import sys
 import tempfile
 import time
@@ -65,7 +64,6 @@ from predyn.tasks.walk import library as gait_library  # noqa: E402
 from predyn.tasks.walk import run as walk  # noqa: E402
 
 VARIANTS = ("full", "tau", "tau+bounds", "midpoint", "tau+midpoint")
-_INFO9 = re.compile(r"Number of doubles for MUMPS to hold factorization \(INFO\(9\)\)\s*=\s*(\d+)")
 
 
 @dataclasses.dataclass
@@ -195,10 +193,9 @@ def variant(kkt: KKT, sets: dict, name: str) -> KKT:
         new_index = np.full(index.size, -1)
         new_index[Y] = np.arange(Y.size)
         index = np.where(index >= 0, new_index[np.maximum(index, 0)], -1)
-        keep = np.setdiff1d(np.arange(rows.size), R)
-        rows = rows[keep]
-        if "bounds" in name and part == "tau":  # appended rows: no original index
-            rows = np.concatenate([rows, -1 - np.arange(out.A.shape[0] - rows.size)])
+        # (the bounds' rows, appended, are never a later elimination's: "+bounds" ends a name)
+        rows = np.concatenate([rows[np.setdiff1d(np.arange(rows.size), R)],
+                               np.full(out.A.shape[0] - rows.size + R.size, -1)])
     return out
 
 
@@ -269,10 +266,9 @@ def factorize(kkt: KKT, iterations: int, options: dict) -> dict:
     parsed = parse_ipopt_log(text)
     fact = factorization_wall(parsed["timing"])
     count = parsed["numeric_factorizations"]
-    info9 = [int(m) for m in _INFO9.findall(text)]
     return {"numeric_factorizations": count, "factorization_wall_s": fact,
             "s_per_factorization": None if not count or fact is None else fact / count,
-            "factor_doubles": max(info9) if info9 else None, "qp_wall_s": wall}
+            "factor_doubles": parsed["factor_doubles"], "qp_wall_s": wall}
 
 
 def iterate_at(cfg, nodes: int, iterations: int):  # noqa: ANN001, ANN201

@@ -20,10 +20,12 @@ from predyn.transcription.base import NLP
 LOG = """\
 Calling MUMPS-1 for symbolic factorization.
 Calling MUMPS-2 for numerical factorization.
+Number of doubles for MUMPS to hold factorization (INFO(9)) = 4461911
 Number of trial factorizations performed: 1
 Calling MUMPS-2 for numerical factorization.
 Calling MUMPS-2 for numerical factorization.
 Calling MUMPS-2 for numerical factorization.
+Number of doubles for MUMPS to hold factorization (INFO(9)) = 4463723
 Number of trial factorizations performed: 3
 Timing Statistics:
 
@@ -48,6 +50,8 @@ def test_the_log_is_counted_and_its_timing_read() -> None:
     # MUMPS leaves LinearSystemFactorization at 0: the augmented solves less the rest
     assert factorization_wall(p["timing"]) == pytest.approx(1.2 - 0.3 - 0.1)
     assert parse_ipopt_log("")["timing"] == {}
+    assert p["factor_doubles"] == 4463723  # the largest of the factorizations'
+    assert parse_ipopt_log("")["factor_doubles"] is None
 
 
 def test_casadi_stats_are_read() -> None:
@@ -60,6 +64,7 @@ def test_casadi_stats_are_read() -> None:
     s = summarize(LOG, stats, iterations=2)
     assert s["factorizations_per_iteration"] == 2.0
     assert s["s_per_factorization"] == pytest.approx(0.8 / 4)
+    assert s["factor_doubles"] == 4463723
     assert summarize(None, stats, 0)["iterations"] == 0
 
 

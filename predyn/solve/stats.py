@@ -26,6 +26,8 @@ FUNCTIONS = ("nlp_f", "nlp_g", "nlp_grad_f", "nlp_jac_g", "nlp_hess_l")
 _NUMERIC = "Calling MUMPS-2 for numerical factorization"
 _SYMBOLIC = "Calling MUMPS-1 for symbolic factorization"
 _TRIALS = re.compile(r"Number of trial factorizations performed:\s*(\d+)")
+_FACTOR_SIZE = re.compile(r"Number of doubles for MUMPS to hold factorization \(INFO\(9\)\)"
+                          r"\s*=\s*(\d+)")
 _TIMING = re.compile(r"^\s*([A-Za-z0-9][A-Za-z0-9 ]*?)\.*:\s*([0-9.eE+-]+)\s*"
                      r"\(sys:\s*([0-9.eE+-]+)\s*wall:\s*([0-9.eE+-]+)\)")
 
@@ -44,8 +46,10 @@ def parse_ipopt_log(text: str) -> dict[str, object]:
     ``search_directions`` (solves of the primal-dual system), ``trial_factorizations`` (their
     factorizations, retries included: the sum of IPOPT's per-direction counts) and
     ``timing``: ``{task: {"cpu": s, "wall": s}}`` from the timing statistics (empty if the
-    log has none).
+    log has none) and ``factor_doubles``, the largest factor MUMPS reported (its INFO(9),
+    entries; None if the log has none).
     """
+    sizes = [int(m) for m in _FACTOR_SIZE.findall(text)]
     trials = [int(m) for m in _TRIALS.findall(text)]
     timing: dict[str, dict[str, float]] = {}
     if "Timing Statistics:" in text:
@@ -56,7 +60,7 @@ def parse_ipopt_log(text: str) -> dict[str, object]:
     return {"numeric_factorizations": text.count(_NUMERIC),
             "symbolic_factorizations": text.count(_SYMBOLIC),
             "search_directions": len(trials), "trial_factorizations": sum(trials),
-            "timing": timing}
+            "timing": timing, "factor_doubles": max(sizes) if sizes else None}
 
 
 def function_stats(stats: dict) -> dict[str, dict[str, float]]:
@@ -118,5 +122,6 @@ def summarize(log_text: str | None, stats: dict, iterations: int) -> dict[str, o
             "s_per_factorization": fact / n if fact is not None and n else None,
             "backsolve_wall_s": parsed["timing"].get("LinearSystemBackSolve", {}).get("wall"),
             "ipopt_wall_s": parsed["timing"].get("OverallAlgorithm", {}).get("wall"),
+            "factor_doubles": parsed["factor_doubles"],
         })
     return out

@@ -65,9 +65,8 @@ def hermite_midpoints(x: ca.MX | np.ndarray, xdot: ca.MX | np.ndarray,
     """x_{k+1/2} = (x_k + x_{k+1}) / 2 + h_k / 8 (xdot_k - xdot_{k+1}) from (n, N+1) node
     values: the Hermite condition, which compressed Hermite-Simpson makes the midpoint's
     definition rather than a constraint."""
-    if isinstance(x, np.ndarray) and isinstance(xdot, np.ndarray):
-        return (x[:, :-1] + x[:, 1:]) / 2 + h[None, :] / 8 * (xdot[:, :-1] - xdot[:, 1:])
-    hn = ca.repmat(ca.DM(h).T, x.shape[0], 1)
+    numeric = isinstance(x, np.ndarray) and isinstance(xdot, np.ndarray)
+    hn = h[None, :] if numeric else ca.repmat(ca.DM(h).T, x.shape[0], 1)
     return (x[:, :-1] + x[:, 1:]) / 2 + hn / 8 * (xdot[:, :-1] - xdot[:, 1:])
 
 
@@ -574,9 +573,10 @@ class HermiteSimpson(Transcription):
             constraint.impose(traj)
         nominal = problem.measure.nominal(traj) if self.scaling else 1.0
         f = problem.measure.expression(traj) / nominal
-        smoothing = self._smoothing(problem, traj) if self.midpoint_smoothing > 0 else None
+        smoothing = (self.midpoint_smoothing * self._smoothing(problem, traj)
+                     if self.midpoint_smoothing > 0 else None)  # (weighted)
         if smoothing is not None:
-            f = f + self.midpoint_smoothing * smoothing
+            f = f + smoothing
 
         # Assemble.
         names, syms, lbx, ubx, x0, scales = zip(*traj._vars, strict=True)
@@ -630,8 +630,7 @@ class HermiteSimpson(Transcription):
         # With eliminated torques the smoothing squares differences of the inverse
         # dynamics, whose curvature made IPOPT perturb its Hessian in almost every
         # iteration: the Hessian takes its Gauss-Newton model (exact for unknown torques).
-        gn = (self.midpoint_smoothing * smoothing
-              if smoothing is not None and traj.eliminate_torques else None)
+        gn = smoothing if traj.eliminate_torques else None
         jac_g, hess_lag = point_blocks.derivative_functions(
             x, f, g, jacobian=self.block_jacobian, hessian=self.block_hessian,
             compiled=self.compile_derivatives,
@@ -645,7 +644,7 @@ class HermiteSimpson(Transcription):
                          "eom_scale_flat": np.tile(eom_scale, M), "hess_lag": hess_lag,
                          "jac_g": jac_g, "torque_bounds": not traj.eliminate_torques,
                          "regularization": None if smoothing is None else ca.Function(
-                             "midpoint_smoothing", [x], [self.midpoint_smoothing * smoothing])})
+                             "midpoint_smoothing", [x], [smoothing])})
 
     @staticmethod
     def _smoothing(problem: Problem, traj: _Builder) -> ca.MX:
