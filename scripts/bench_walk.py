@@ -5,7 +5,7 @@ Usage::
     OMP_NUM_THREADS=1 python scripts/bench_walk.py [--configs configs/walk.yaml ...]
         [--meshes default,2x,50] [--starts cold,library,multipliers,suite] [--nearby-speed 1.4]
         [--max-iter N] [--timeout S] [--ipopt NAME=VALUE ...] [--set KEY=VALUE ...]
-        [--probe NAME[=VALUE]] [--repeat N] [--reference KEY=VALUE ...] [--keep DIR]
+        [--probe NAME[=VALUE] ...] [--repeat N] [--reference KEY=VALUE ...] [--keep DIR]
         [--no-log]
 
 Each run is a fresh process (``--child``), one at a time. Per config, mesh and start:
@@ -94,10 +94,15 @@ optimum as the entry's NLP (the objective's weights come from the pattern), othe
 ``in-order-rows`` is the previous version's choice of stance rows (each loaded set's rows
 in their order, kept when independent of those before) and ``pivot-only-rows`` the pivoted
 choice without the rows of the set before kept first (docs/walking.md, Contact and Speed);
-``held-coarse=N`` ends a cold run's N-interval coarse mesh of a refinement at its held
-solve (the arms held, ``walk.solve_arms_held_first``), so that the fine mesh's solve
-releases the arms (``--set transcription.nodes=24 --set transcription.first_nodes=12
---probe held-coarse=12``; docs/walking.md, Speed).
+``pattern-scales`` is the previous version's fine NLP of a mesh refinement, scaled from
+the kinematic pattern instead of from the coarse solution it starts from
+(``walk.solve_warm_from(scales_from_start=)``; docs/walking.md, Speed);
+``coarse-tolerance=T`` solves the coarse mesh of a refinement to IPOPT's tolerance T
+(``walk.COARSE_TOLERANCE``, 1e-4) at least;
+``released-coarse`` is the previous version's refinement of a cold 55-DOF walk: the arms
+released on the coarse mesh too, not on the fine mesh alone
+(``walk.ARMS_RELEASED_ON_FINE_MESH``; ``--set transcription.nodes=24 --set
+transcription.first_nodes=12 --probe released-coarse``; docs/walking.md, Speed).
 With ``transcription.eliminate_torques`` (docs/walking.md, Speed, "Fewer unknowns per
 point"): ``exact-smoothing`` gives IPOPT the midpoint smoothing's exact Hessian instead of
 its Gauss-Newton model (the first form); ``gauss-newton-objective`` takes the Gauss-Newton
@@ -185,7 +190,8 @@ def child(spec: dict) -> dict:
     logdir = Path(spec["logdir"])
     records: list[dict] = []
     cfg = load_config(Path(spec["config"]))
-    apply_probe(spec.get("probe"), IpoptSolver, gait_library, step_time=cfg.gait()[2])
+    for probe in spec.get("probe") or []:
+        apply_probe(probe, IpoptSolver, gait_library, step_time=cfg.gait()[2])
     plain_solve = IpoptSolver.solve
 
     def solve(self, nlp, lam_x0=None, lam_g0=None):  # noqa: ANN001, ANN202
@@ -240,8 +246,9 @@ def child(spec: dict) -> dict:
 #: ``--probe`` names (docs/walking.md, Speed: tried and not kept)
 PROBES = ("degenerate-hessian", "stretched-multipliers", "fine-multipliers", "free-anchors",
           "distal-stiffness", "expand", "casadi-jacobian", "unheld-arms", "held-at-own-price",
-          "kinematic-scales", "in-order-rows", "pivot-only-rows", "held-coarse",
-          "exact-smoothing", "gauss-newton-objective", "tau-prox")
+          "kinematic-scales", "in-order-rows", "pivot-only-rows", "released-coarse",
+          "exact-smoothing", "gauss-newton-objective", "tau-prox", "pattern-scales",
+          "coarse-tolerance")
 #: ``distal-stiffness``'s DOF: the nearly flat directions of the reduced Hessian at the
 #: library entry (``scripts/curvature_walk.py --at library``): forearm, wrist and head,
 #: which have damping only
@@ -377,26 +384,29 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
     elif name == "unheld-arms":
         from predyn.tasks.walk import run as walk_run
 
-        def unheld(pred, guess, out, log):  # noqa: ANN001, ANN202
+        def unheld(pred, guess, out, log, release=True):  # noqa: ANN001, ANN202
             # the walk solved from the guess directly, as before solve_arms_held_first
             return pred.study.solve(walk_run.ground_start(pred, guess), keep_failed=out)
 
         walk_run.solve_arms_held_first = unheld  # (solve_from looks it up when it runs)
-    elif name == "held-coarse":
+    elif name == "pattern-scales":
         from predyn.tasks.walk import run as walk_run
 
-        plain_held_first = walk_run.solve_arms_held_first
-        coarse_nodes = int(value or 12)
+        plain_warm_from = walk_run.solve_warm_from
 
-        def held_only(pred, guess, out, log):  # noqa: ANN001, ANN202
-            # on the coarse mesh of a refinement the held solve alone: the fine mesh's
-            # solve releases the arms
-            if pred.config.transcription.nodes != coarse_nodes:
-                return plain_held_first(pred, guess, out, log)
-            held = walk_run.arms_held_prediction(pred, out, log)
-            return held.study.solve(walk_run.ground_start(held, guess))
+        def pattern_scaled(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+            # the fine NLP of a refinement scaled from the kinematic pattern
+            return plain_warm_from(*args, **{**kwargs, "scales_from_start": False})
 
-        walk_run.solve_arms_held_first = held_only
+        walk_run.solve_warm_from = pattern_scaled  # (refine looks it up when it runs)
+    elif name == "coarse-tolerance":
+        from predyn.tasks.walk import run as walk_run
+
+        walk_run.COARSE_TOLERANCE = float(value)  # (run reads it when it runs)
+    elif name == "released-coarse":
+        from predyn.tasks.walk import run as walk_run
+
+        walk_run.ARMS_RELEASED_ON_FINE_MESH = False  # (run reads it when it runs)
     elif name == "held-at-own-price":
         from predyn.tasks.walk import run as walk_run
 
@@ -645,9 +655,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="sets",
                     help="a config key of every run, section.key=VALUE or a top-level "
                     "key=VALUE such as speed=0.9 (VALUE as YAML)")
-    ap.add_argument("--probe", help="a change that was tried and not kept, or the previous "
-                    "version, for every run: degenerate-hessian, stretched-multipliers=POWER, "
-                    "fine-multipliers, free-anchors (module docstring)")
+    ap.add_argument("--probe", action="append", metavar="NAME[=VALUE]",
+                    help="a change that was tried and not kept, or the previous version, for "
+                    "every run (repeatable: the changes together): degenerate-hessian, "
+                    "stretched-multipliers=POWER, fine-multipliers, free-anchors, ... "
+                    "(module docstring)")
     ap.add_argument("--no-log", action="store_true",
                     help="no IPOPT log (no factorization counts), to see what it costs")
     ap.add_argument("--child", help=argparse.SUPPRESS)
@@ -663,8 +675,9 @@ def main(argv: list[str] | None = None) -> int:
     ref_sets = {k: v for k, v in reference.items() if not k.startswith("ipopt.")}
     if args.repeat < 1:
         ap.error(f"--repeat: expected a whole number >= 1, got {args.repeat}")
-    if args.probe is not None and args.probe.partition("=")[0] not in PROBES:
-        ap.error(f"--probe: expected one of {PROBES}, got {args.probe!r}")
+    for probe in args.probe or []:
+        if probe.partition("=")[0] not in PROBES:
+            ap.error(f"--probe: expected one of {PROBES}, got {probe!r}")
     bad = [s for s in starts if s not in STARTS]
     if bad:
         ap.error(f"--starts: unknown {bad}; expected some of {STARTS}")

@@ -27,6 +27,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # rate priced (t_c 0.035-0.2 s)
     python scripts/walk_probes.py shoulder-bound [--out DIR]   # 55 DOF, the shoulders'
                                                                # adduction bound at -5 deg
+    python scripts/walk_probes.py toe-price [--out DIR]        # 55 DOF, the toe's actuator
+                                                               # priced per N m as the arms'
     python scripts/walk_probes.py at-bounds DIR                # the DOF of a walk that
                                                                # reach their NLP bounds
     python scripts/walk_probes.py heel-off [--out DIR]         # 55 DOF, the schedule's heel
@@ -183,6 +185,9 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
 - ``girdle-load``: per side, the clavicle elevation torque (N m) that would hold the arm
   still at the walk's posture and with shoulder, elbow and wrist at 0, against the walk's
   active clavicle torque: how much of the girdle's load the arm's posture takes off.
+- ``toe-price``: ``configs/walk.yaml`` with the toe's actuator priced per N m as the arms'
+  (``TOE_PRICE``: 959 (50 / 150)^2; PredSim's MTP is passive), from the library entry and
+  cold: the toes no longer held up through swing, but the push-off and knee swing weaker.
 
 Each prints its figures and ends with one JSON line.
 """
@@ -753,6 +758,24 @@ def arm_prices(out: Path) -> dict[str, object]:
                 WALK, out / "welded_x1000", {"measure.joint_weights": welded})}
 
 
+#: toe-price: the arms' price in configs/walk.yaml, 959 (tau_max / 150 N m)^2 (PredSim's arm
+#: actuators against its muscles), given to the toe's 50 N m actuator (human55.urdf)
+TOE_PRICE = 959.0 * (50.0 / 150.0) ** 2
+
+
+def toe_price(out: Path) -> dict[str, object]:
+    """The toe's actuator priced per N m as the arms' (PredSim's MTP has no actuator), from
+    the library entry and cold."""
+    from predyn.tasks.walk.library import LIBRARY
+
+    weights = {**read_yaml(WALK)["measure"]["joint_weights"], "left_toe_flexion": TOE_PRICE}
+    keys = {"measure.joint_weights": weights}
+    return {"toe priced as the arms, from the library": predict(
+                WALK, out / "library", keys, start=LIBRARY / "human55_walk_1.3"),
+            "toe priced as the arms, cold": predict(
+                WALK, out / "cold", keys | {"solver.initial_guess": "sagittal"})}
+
+
 def power_weights(out: Path) -> dict[str, object]:
     return {f"power weight {w:g}": predict(WALK, out / f"w{w:g}", {"measure.power_weight": w})
             for w in POWER_WEIGHTS}
@@ -933,7 +956,8 @@ SOLVE_PROBES = {"ankle-bound": ankle_bound, "hip-rotation": hip_rotation,
                 "spine-rotation-spring": spine_rotation_spring,
                 "work-cost": work_cost, "carried-arms": carried_arms,
                 "arm-actuators": arm_actuators, "power-weights": power_weights,
-                "arm-prices": arm_prices, "midpoint-smoothing": midpoint_smoothing}
+                "arm-prices": arm_prices, "midpoint-smoothing": midpoint_smoothing,
+                "toe-price": toe_price}
 #: probes that read walk folders instead: how many, and the probe
 FOLDER_PROBES = {"free-moment": (1, free_moment), "yaw-momentum": (1, yaw_momentum),
                  "ground-yaw": (1, ground_yaw),

@@ -100,37 +100,23 @@ def test_the_arm_hold_probes_take_the_hold_or_its_price_away(tmp_path, monkeypat
     assert solves == ["guess"]
 
 
-def test_the_held_coarse_probe_ends_only_the_coarse_mesh_at_its_held_solve(monkeypatch) -> None:
-    """--probe held-coarse=N: a walk on N intervals returns its held solve, the arms held;
-    a walk on any other mesh is solved by the shipped held-then-released stages."""
-    from types import SimpleNamespace
-
+def test_the_released_coarse_probe_releases_the_arms_on_the_coarse_mesh_too(
+        monkeypatch) -> None:
+    """--probe released-coarse: a refinement's coarse mesh is no longer ended at its held
+    solve (the previous version)."""
     from predyn.tasks.walk import run as walk_run
 
-    for name in ("solve_arms_held_first", "arms_held_prediction", "ground_start"):
-        monkeypatch.setattr(walk_run, name, getattr(walk_run, name))  # restored afterwards
-    monkeypatch.setattr(walk_run, "solve_arms_held_first",
-                        lambda pred, guess, out, log: "held, then released")
-    monkeypatch.setattr(walk_run, "ground_start", lambda pred, guess: guess)
-    built: list[object] = []
+    monkeypatch.setattr(walk_run, "ARMS_RELEASED_ON_FINE_MESH", True)  # restored afterwards
+    _bench().apply_probe("released-coarse", None, None, 0.5)
+    assert walk_run.ARMS_RELEASED_ON_FINE_MESH is False
 
-    def held_prediction(pred, out, log):  # noqa: ANN001, ANN202
-        built.append(("held", pred.config))
-        return SimpleNamespace(study=SimpleNamespace(name=None, solve=lambda g: ("held", g)))
 
-    monkeypatch.setattr(walk_run, "arms_held_prediction", held_prediction)
-    _bench().apply_probe("held-coarse=12", None, None, 0.5)
+def test_the_coarse_tolerance_probe_sets_the_coarse_mesh_s_tolerance(monkeypatch) -> None:
+    from predyn.tasks.walk import run as walk_run
 
-    def pred(nodes: int):  # noqa: ANN202
-        cfg = SimpleNamespace(transcription=SimpleNamespace(nodes=nodes))
-        return SimpleNamespace(config=cfg, study=SimpleNamespace(name="walk"))
-
-    coarse = pred(12)
-    assert walk_run.solve_arms_held_first(coarse, "guess", None, None) == ("held", "guess")
-    assert built == [("held", coarse.config)]
-    assert walk_run.solve_arms_held_first(pred(24), "guess", None, None) == (
-        "held, then released")
-    assert len(built) == 1
+    monkeypatch.setattr(walk_run, "COARSE_TOLERANCE", walk_run.COARSE_TOLERANCE)
+    _bench().apply_probe("coarse-tolerance=1e-3", None, None, 0.5)
+    assert walk_run.COARSE_TOLERANCE == 1e-3
 
 
 def test_the_kinematic_scales_probe_scales_a_library_start_from_the_task_s_own_guess(
@@ -167,3 +153,18 @@ def test_the_stance_row_probes_are_the_previous_rules() -> None:
     assert pivot_only(J, classes=[[], [2], [0, 1, 3]]) == independent_rows(J, classes=[[],
                                                                                  [0, 1, 2, 3]])
     assert 2 in independent_rows(J, classes=[[], [2], [0, 1, 3]])  # the preferred row kept
+
+
+def test_the_pattern_scales_probe_scales_a_refinement_s_fine_nlp_from_the_pattern(
+        monkeypatch) -> None:
+    """--probe pattern-scales: refine's warm solve is asked for the kinematic pattern's
+    scales instead of its start's; every other argument passes through."""
+    from predyn.tasks.walk import run as walk_run
+
+    calls: list[tuple[tuple, dict]] = []
+    monkeypatch.setattr(walk_run, "solve_warm_from",
+                        lambda *args, **kwargs: calls.append((args, kwargs)) or "solved")
+    _bench().apply_probe("pattern-scales", None, None, 0.5)
+    assert walk_run.solve_warm_from("cfg", "start", label="x", scales_from_start=True) == (
+        "solved")
+    assert calls == [(("cfg", "start"), {"label": "x", "scales_from_start": False})]

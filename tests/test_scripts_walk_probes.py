@@ -195,3 +195,27 @@ def test_midpoint_smoothing_changes_the_one_transcription_key(tmp_path: Path,
     assert 1.0 not in probes.MIDPOINT_SMOOTHINGS  # (the shipped weight is the reference)
     for w in probes.MIDPOINT_SMOOTHINGS:
         assert seen[f"midpoint_smoothing_{w:g}"] == {"transcription.midpoint_smoothing": w}
+
+
+def test_toe_price_prices_the_toe_as_the_arms_and_nothing_else(tmp_path: Path,
+                                                              monkeypatch) -> None:
+    """toe-price: the toe's weight 959 (50/150)^2 (the arms' per N m price on its 50 N m),
+    every other weight the config's; one run from the library entry, one cold."""
+    from predyn.config.loader import read_yaml
+
+    probes = _walk_probes()
+    shipped = read_yaml(probes.WALK)["measure"]["joint_weights"]
+    seen: dict[str, tuple[dict, object]] = {}
+
+    def fake_predict(config, out, changes, start=None):  # noqa: ANN001, ANN202
+        seen[out.name] = (changes, start)
+        return {}
+
+    monkeypatch.setattr(probes, "predict", fake_predict)
+    probes.toe_price(tmp_path)
+    assert probes.TOE_PRICE == pytest.approx(106.56, abs=0.01)
+    for changes, _ in seen.values():
+        assert changes["measure.joint_weights"] == {**shipped, "left_toe_flexion":
+                                                    probes.TOE_PRICE}
+    assert seen["library"][1].name == "human55_walk_1.3" and seen["cold"][1] is None
+    assert seen["cold"][0]["solver.initial_guess"] == "sagittal"

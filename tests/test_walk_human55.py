@@ -216,27 +216,62 @@ class _Held(Exception):
     pass
 
 
-@pytest.mark.parametrize(("cold", "speed"), [(True, 1.3), (False, 0.9)])
+@pytest.mark.parametrize(("cold", "speed", "first_nodes"),
+                         [(True, 1.3, None), (False, 0.9, None), (True, 1.3, 4)])
 def test_a_walk_not_started_from_its_own_gait_holds_its_arms_first(
-        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, cold: bool, speed: float) -> None:
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, cold: bool, speed: float,
+        first_nodes: int | None) -> None:
     """human55 from the sagittal stage (--cold: the arms at rest; a task the library does
-    not match: the entry's arms lent) is solved with the arms held first."""
+    not match: the entry's arms lent) is solved with the arms held first; on the coarse
+    mesh of a refinement the held solve is the end (the fine mesh releases the arms)."""
     from predyn.tasks.walk import library as gait_library
 
-    reached: list[str] = []
+    reached: list[tuple[str, bool]] = []
 
-    def held(pred, guess, out, log):  # noqa: ANN001, ANN202
-        reached.append(pred.study.name)
+    def held(pred, guess, out, log, release=True):  # noqa: ANN001, ANN202
+        reached.append((pred.study.name, release))
         raise _Held
 
     monkeypatch.setattr(walk, "solve_arms_held_first", held)
     data = human55_walk_data(4, speed=speed)
     data["solver"] = {**data["solver"], "progress_every": 0}
+    if first_nodes is not None:
+        data["transcription"] = {**data["transcription"], "nodes": 6,
+                                 "first_nodes": first_nodes}
     pred = walk.build(load_config(write_config(tmp_path, data, "p.yaml")), None, log=None)
     assert gait_library.nearest(pred) is None or cold  # 0.9 m/s: no entry matches
     with pytest.raises(_Held):
         walk.run(pred.config, tmp_path / "out", log=None, cold=cold, plots=False)
-    assert reached == ["55-DOF model from the sagittal stage"]  # the stage converged
+    # (the stage converged)
+    assert reached == [("55-DOF model from the sagittal stage", first_nodes is None)]
+
+
+def test_the_held_solve_ends_a_walk_that_does_not_release_its_arms(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """``solve_arms_held_first(release=False)``: the held solve, marked as held, and no
+    solve of the walk's own NLP after it; with ``release`` the walk is solved from it."""
+    from types import SimpleNamespace
+
+    solved: list[str] = []
+
+    def solution(name: str) -> SimpleNamespace:
+        return SimpleNamespace(converged=True, summary={}, status="Solve_Succeeded",
+                               iterations=3, solve_time_s=1.0, objective=0.1,
+                               resampled_guess=lambda t: f"{name} at {t}")
+
+    def study(name: str) -> SimpleNamespace:
+        return SimpleNamespace(solve=lambda guess, **kw: solved.append(name) or solution(name))
+
+    monkeypatch.setattr(walk, "arms_held_prediction",
+                        lambda pred, out, log: SimpleNamespace(study=study("held")))
+    monkeypatch.setattr(walk, "ground_start", lambda pred, guess: guess)
+    pred = SimpleNamespace(study=study("walk"), horizon_time=0.5)
+    first = walk.solve_arms_held_first(pred, "guess", None, None, release=False)
+    assert solved == ["held"] and first.summary == {walk.ARMS_HELD_KEY: True}
+    released = walk.solve_arms_held_first(pred, "guess", None, None)
+    assert solved == ["held", "held", "walk"]
+    assert walk.ARMS_HELD_KEY not in released.summary
+    assert released.summary["earlier_solves"][-1]["stage"] == "the arms held"
 
 
 def test_arm_clearance_on_a_model_without_arms_is_an_error(tmp_path: Path) -> None:

@@ -313,9 +313,10 @@ def test_compare_on_the_walk(result, capsys) -> None:
 
 def test_mesh_refinement_solves_the_fine_mesh_s_own_nlp(tmp_path: Path) -> None:
     """``first_nodes``: the coarse mesh first, then the config's mesh warm from it; the same
-    optimum as the fine mesh solved directly (both scaled from the pattern), in fewer
-    iterations on the fine mesh, and the coarse solution kept beside the result (without
-    figures)."""
+    optimum as the fine mesh solved directly (the fine NLP scaled from the coarse solution,
+    the direct one from the pattern, the objective's weights from the pattern in both), in
+    fewer iterations on the fine mesh, and the coarse solution kept beside the result
+    (without figures)."""
     def cfg(name: str, **transcription: object):
         data = sagittal_walk_data(16, solver=SMALL_WALK_SOLVER)
         data["transcription"] = {"nodes": 16, **transcription}
@@ -343,6 +344,41 @@ def test_mesh_refinement_solves_the_fine_mesh_s_own_nlp(tmp_path: Path) -> None:
     total = coarse.iterations + refined.iterations
     assert (f"{total} iterations in 2 solves (8 intervals {coarse.iterations}, the last "
             f"{refined.iterations})") in line
+
+
+def test_a_warm_solve_is_scaled_from_the_pattern_or_from_its_start(monkeypatch) -> None:
+    """``solve_warm_from``: the NLP scaled from the kinematic pattern by default, from the
+    start itself with ``scales_from_start`` (a refinement's fine mesh); the ground placed
+    under the start either way (the last ``ground_start``), which the solve begins from."""
+    from types import SimpleNamespace
+
+    placed: list[object] = []
+    solved: list[object] = []
+    monkeypatch.setattr(walk, "kinematic_guess", lambda pred: "pattern")
+    monkeypatch.setattr(walk, "ground_start",
+                        lambda pred, guess: placed.append(guess) or ("on ground", guess))
+    monkeypatch.setattr(walk, "with_scales_of",
+                        lambda study, guess: SimpleNamespace(scaled_from=guess, solve=lambda g,
+                                                             **kw: solved.append(g) or "step"))
+    monkeypatch.setattr(walk, "postprocess", lambda pred, step, out, t0, plots: (step, None))
+
+    built: list[SimpleNamespace] = []
+
+    def build(cfg, out, log):  # noqa: ANN001, ANN202
+        built.append(SimpleNamespace(skeleton=SimpleNamespace(nv=12), horizon_time=0.5,
+                                     study=SimpleNamespace(name=None)))
+        return built[-1]
+
+    monkeypatch.setattr(walk, "build", build)
+    cfg = SimpleNamespace(transcription=SimpleNamespace(nodes=16))
+    start = SimpleNamespace(resampled_guess=lambda t: ("coarse", t))
+    for from_start, scales in ((False, ("on ground", "pattern")),
+                               (True, ("on ground", ("coarse", 0.5)))):
+        placed.clear()
+        assert walk.solve_warm_from(cfg, start, None, None, 0.0,
+                                    scales_from_start=from_start) == ("step", None)
+        assert built[-1].study.scaled_from == scales
+        assert placed[-1] == ("coarse", 0.5) and solved[-1] == ("on ground", ("coarse", 0.5))
 
 
 def test_the_walk_s_objective_does_not_follow_the_start(result) -> None:

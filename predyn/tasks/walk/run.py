@@ -627,19 +627,22 @@ def foot_outlines(pred: WalkPrediction) -> dict[str, np.ndarray]:
 
 
 def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
-        cold: bool = False, plots: bool = True) -> Solution:
+        cold: bool = False, plots: bool = True, release_arms: bool = True) -> Solution:
     """Build, solve, post-process and write ``out``; return the step's solution.
 
     ``cold``: ignore the gait library (``initial_guess: library`` starts as ``sagittal``).
     ``plots``: draw the gait figures into ``out`` (not for the coarse mesh of a refinement,
-    whose figures nobody asked for: 2 s of the sagittal walk's 5).
+    whose figures nobody asked for: 2 s of the sagittal walk's 5). ``release_arms``: False
+    ends a walk whose arms are held first (:func:`solve_arms_held_first`) at its held solve
+    (a refinement's coarse mesh, when :data:`ARMS_RELEASED_ON_FINE_MESH`).
     """
     t0 = time.perf_counter()
     first_nodes = cfg.transcription.first_nodes  # (below nodes: the schema checks it)
     if first_nodes is not None:
         coarse = on_mesh(cfg, first_nodes, max(cfg.solver.tolerance, COARSE_TOLERANCE))
-        return refine(cfg, run(coarse, Path(out) / COARSE_DIR,
-                               log=log, cold=cold, plots=False), out, log, t0, cold, plots)
+        return refine(cfg, run(coarse, Path(out) / COARSE_DIR, log=log, cold=cold,
+                               plots=False, release_arms=not ARMS_RELEASED_ON_FINE_MESH),
+                      out, log, t0, cold, plots)
     pred = build(cfg, out, log=log)
     pred.study.name = f"{pred.skeleton.nv}-DOF model"  # names the stage in the progress
     guess = kinematic_guess(pred)
@@ -672,7 +675,7 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
         elif log is not None:
             print("[stage] sagittal stage did not converge; starting from the pattern",
                   file=log)
-    step = solve_from(pred, guess, out, log)
+    step = solve_from(pred, guess, out, log, release_arms)
     if start == "sagittal":
         step = with_earlier(step, first, "sagittal stage")
     step, _ = postprocess(pred, step, out, t0, plots)
@@ -735,6 +738,14 @@ def solve_from_library(pred: WalkPrediction, gait: gait_library.LibraryGait,
 COARSE_DIR = "coarse"
 
 
+#: A refinement whose coarse mesh holds the arms first (:func:`solve_arms_held_first`, a
+#: cold 55-DOF walk) releases them on the fine mesh: the coarse mesh ends at its held solve.
+#: Measured on ``configs/walk.yaml`` at 24 intervals from 12, cold (docs/walking.md, Speed):
+#: 34 + 33 + 28 iterations, 64.3 s, to 0.16339 s, against 34 + 33 + 29 + 23, 100.7 s, to
+#: 0.16345 s with the arms released on both meshes (the same hour; the same features).
+ARMS_RELEASED_ON_FINE_MESH = True
+
+
 #: IPOPT tolerance of the coarse mesh of a refinement (at most the config's): the fine mesh
 #: polishes it. Sagittal walk, 20 -> 50 intervals: at 1e-4 (IPOPT's own constraint
 #: tolerance) 35 + 17 iterations against 44 + 20 at the config's 1e-6, the same optimum
@@ -758,15 +769,16 @@ def refine(cfg: WalkConfig, coarse: Solution, out: Path, log: TextIO | None,
            t0: float, cold: bool = False, plots: bool = True) -> Solution:
     """The config's mesh solved warm from the solution on a coarser one (mesh refinement).
 
-    The fine NLP takes its scales from the kinematic pattern, as a cold solve of a config
-    that starts from the pattern does (the sagittal walk), so both solve the same NLP; a
-    config with another start (a sagittal stage, the library) scales its direct solve from
-    that start instead, and the two NLPs differ in their scaling. Measured on the sagittal
-    walk at 50 intervals (docs/walking.md, Speed): from 20 intervals (solved to
-    :data:`COARSE_TOLERANCE`) 35 + 17 iterations, 7 s wall on a 2-core AMD EPYC, the same
-    optimum as the direct solve (260 iterations, 38 s). A coarse solve
-    that did not converge is not a start: the config's mesh is then solved from the config's
-    own start.
+    The fine NLP takes its scales from the coarse solution it starts from, its objective's
+    weights from the kinematic pattern (``HermiteSimpson.weight_guess``), so it is the
+    direct solve's problem, conditioned by the start: the 55-DOF walk at 24 intervals from
+    12 in 23 iterations (34 factorizations) against 30 (47) scaled from the pattern, to a
+    lower optimum (0.16345 against 0.16370 s); the sagittal walk at 50 from 12 in 17
+    against 18, the same optimum (docs/walking.md, Speed). Measured on the sagittal walk
+    at 50 intervals: from 20 intervals (solved to :data:`COARSE_TOLERANCE`) 35 + 17
+    iterations, 7 s wall on a 2-core AMD EPYC, the same optimum as the direct solve (260
+    iterations, 38 s). A coarse solve that did not converge is not a start: the config's
+    mesh is then solved from the config's own start.
     """
     if not coarse.converged:
         if log is not None:
@@ -776,25 +788,32 @@ def refine(cfg: WalkConfig, coarse: Solution, out: Path, log: TextIO | None,
     if log is not None:
         print(f"[refine] {coarse.summary.get('nodes')} intervals solved; now "
               f"{cfg.transcription.nodes}, warm from that solution", file=log)
-    step, _ = solve_warm_from(cfg, coarse, out, log, t0,
-                              label=f"refined from {coarse.summary.get('nodes')} intervals",
-                              plots=plots,
-                              earlier=(coarse, f"{coarse.summary.get('nodes')} intervals"))
+    coarse_stage = f"{coarse.summary.get('nodes')} intervals" + (
+        ", the arms held" if coarse.summary.get(ARMS_HELD_KEY) else "")
+    step, _ = solve_warm_from(cfg, coarse, out, log, t0, label=f"refined from {coarse_stage}",
+                              plots=plots, earlier=(coarse, coarse_stage),
+                              scales_from_start=True)
     return step
 
 
 def solve_warm_from(cfg: WalkConfig, start: Solution, out: Path | None, log: TextIO | None,
                     t0: float, label: str | None = None, plots: bool = True,
-                    earlier: tuple[Solution, str] | None = None) -> tuple[Solution, Solution]:
+                    earlier: tuple[Solution, str] | None = None,
+                    scales_from_start: bool = False) -> tuple[Solution, Solution]:
     """The config solved warm from ``start`` (stretched to the step time), its NLP scaled
-    from the kinematic pattern as a cold solve from the pattern is; (step, cycle).
+    from the kinematic pattern as a cold solve from the pattern is, or from ``start``
+    itself (``scales_from_start``: a mesh refinement's, see :func:`refine`); (step, cycle).
     ``label``: the summary's ``start``; ``plots``: as :func:`postprocess`'s; ``earlier``:
     (the solve ``start`` came from, its stage name), for :func:`with_earlier`."""
     pred = build(cfg, out, log=log)
     pred.study.name = f"{pred.skeleton.nv}-DOF model, {cfg.transcription.nodes} intervals"
-    pred.study = with_scales_of(pred.study, ground_start(pred, kinematic_guess(pred)))
-    step = pred.study.solve(ground_start(pred, start.resampled_guess(pred.horizon_time)),
-                            warm_start=True, keep_failed=out)
+    if not scales_from_start:
+        pred.study = with_scales_of(pred.study, ground_start(pred, kinematic_guess(pred)))
+    # (placed last: a stair's ground is the one placed under this start)
+    begin = ground_start(pred, start.resampled_guess(pred.horizon_time))
+    if scales_from_start:
+        pred.study = with_scales_of(pred.study, begin)
+    step = pred.study.solve(begin, warm_start=True, keep_failed=out)
     if label is not None:
         step.summary["start"] = label
     if earlier is not None:
@@ -851,8 +870,13 @@ def arms_held_prediction(pred: WalkPrediction, out: Path | None,
     return held
 
 
+#: Summary key of a walk's solution that ended at its held solve (``release=False`` of
+#: :func:`solve_arms_held_first`): the arms held, in the held NLP.
+ARMS_HELD_KEY = "arms_held"
+
+
 def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001
-                          log: TextIO | None) -> Solution:
+                          log: TextIO | None, release: bool = True) -> Solution:
     """The walk from a guess that is not a solved gait of its task (the sagittal stage's
     motion, the arms at rest): solved first with the arms held hanging (:data:`ARMS_HELD`,
     declared ranges) and priced dear (:data:`HELD_ARM_PRICE`), then, warm from that, as the
@@ -864,7 +888,9 @@ def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa
     apart; held at :data:`HELD_ARM_PRICE`, then released, 33 + 29 iterations to the
     library entry's optimum (at 0.9 m/s, no library match: 51 + 31). Nothing of the hold
     stays in the problem. A held solve that does not converge is not a start: the walk is
-    then solved from the guess directly.
+    then solved from the guess directly. ``release`` False returns the held solve itself
+    (its summary's :data:`ARMS_HELD_KEY` true): a start for another mesh, which releases
+    the arms there.
     """
     held = arms_held_prediction(pred, out, log)
     if log is not None:
@@ -877,12 +903,15 @@ def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa
                   file=log)
         return with_earlier(pred.study.solve(ground_start(pred, guess), keep_failed=out),
                             first, "the arms held")
+    if not release:
+        first.summary[ARMS_HELD_KEY] = True
+        return first
     return with_earlier(pred.study.solve(ground_start(pred, first.resampled_guess(
         pred.horizon_time)), warm_start=True, keep_failed=out), first, "the arms held")
 
 
 def solve_from(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001 - GuessProvider
-               log: TextIO | None) -> Solution:
+               log: TextIO | None, release_arms: bool = True) -> Solution:
     """Solve the walk from a level-ground guess that is not a solved gait of the task (the
     pattern or a sagittal stage's motion); a stair by continuation in its rise.
 
@@ -890,11 +919,11 @@ def solve_from(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001 - 
     locally infeasible (676 iterations), while a 0.03 m stair solves from it and the 0.17 m
     stair from that (130 + 153 iterations). The first stage is the same walk on a stair of
     :data:`STAIR_FIRST_RISE`. A model with human55's arms, on other ground than a stair, is
-    solved by :func:`solve_arms_held_first`.
+    solved by :func:`solve_arms_held_first` (``release_arms``: its ``release``).
     """
     g = pred.config.ground
     if g.kind != "stairs" and set(ARMS_HELD) <= set(pred.skeleton.dof_names):
-        return solve_arms_held_first(pred, guess, out, log)
+        return solve_arms_held_first(pred, guess, out, log, release=release_arms)
     if g.kind == "stairs" and g.rise > STAIR_FIRST_RISE:
         low = pred.config.model_copy(update={"ground": g.model_copy(
             update={"rise": STAIR_FIRST_RISE})})
