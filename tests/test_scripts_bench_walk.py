@@ -168,3 +168,50 @@ def test_the_pattern_scales_probe_scales_a_refinement_s_fine_nlp_from_the_patter
     assert walk_run.solve_warm_from("cfg", "start", label="x", scales_from_start=True) == (
         "solved")
     assert calls == [(("cfg", "start"), {"label": "x", "scales_from_start": False})]
+
+
+def test_the_reduced_nlp_probes_change_only_the_eliminated_nlp_s_hessian_model(
+        monkeypatch) -> None:
+    """--probe exact-smoothing / gauss-newton-objective / tau-prox=C: the derivative
+    functions of an NLP with eliminated torques get no Gauss-Newton term, the whole
+    objective as one, or C/2 sum (tau/s)^2 added to f and to the Gauss-Newton terms; an
+    NLP with torques as unknowns is passed through unchanged."""
+    from types import SimpleNamespace
+
+    import casadi as ca
+
+    from predyn.transcription import hermite_simpson, point_blocks
+
+    seen: list[tuple[object, dict]] = []
+
+    def plain_derivatives(x, f, g, **kw):  # noqa: ANN001, ANN003, ANN202
+        seen.append((f, kw))
+        return "derivatives"
+
+    plain_smoothing = staticmethod(lambda problem, traj: "smoothing")
+    tau = ca.MX.sym("tau", 2, 3)
+    eliminated = SimpleNamespace(eliminate_torques=True, tau=tau, tau_scale=[2.0, 4.0],
+                                 n_points=3)
+    for probe, expected in (("exact-smoothing", None), ("gauss-newton-objective", "f")):
+        monkeypatch.setattr(point_blocks, "derivative_functions", plain_derivatives)
+        monkeypatch.setattr(hermite_simpson.HermiteSimpson, "_smoothing", plain_smoothing)
+        _bench().apply_probe(probe, None, None, 0.5)
+        assert hermite_simpson.HermiteSimpson._smoothing(None, eliminated) == "smoothing"
+        assert point_blocks.derivative_functions("x", "f", "g", gauss_newton="gn") == (
+            "derivatives")
+        assert seen[-1] == ("f", {"gauss_newton": expected})
+        shipped = SimpleNamespace(eliminate_torques=False)
+        hermite_simpson.HermiteSimpson._smoothing(None, shipped)
+        point_blocks.derivative_functions("x", "f", "g", gauss_newton="gn")
+        assert seen[-1] == ("f", {"gauss_newton": "gn"})
+    monkeypatch.setattr(point_blocks, "derivative_functions", plain_derivatives)
+    monkeypatch.setattr(hermite_simpson.HermiteSimpson, "_smoothing", plain_smoothing)
+    _bench().apply_probe("tau-prox=0.5", None, None, 0.5)
+    hermite_simpson.HermiteSimpson._smoothing(None, eliminated)
+    f = ca.MX.sym("f")
+    point_blocks.derivative_functions("x", f, "g")
+    f_used, kw = seen[-1]
+    value = ca.Function("v", [f, tau], [f_used, kw["gauss_newton"]])
+    t = ca.DM([[2.0, 0.0, 4.0], [4.0, 8.0, 0.0]])  # tau / s: [[1, 0, 2], [1, 2, 0]]
+    total, extra = (float(v) for v in value(1.0, t))
+    assert extra == 0.5 * 0.5 * 10.0 and total == 1.0 + extra

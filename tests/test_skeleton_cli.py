@@ -103,3 +103,27 @@ def test_info_missing_or_invalid_file_exits_2_with_one_line(tmp_path, capfd, con
         path.write_text(content)
     assert main(["model", "info", str(path)]) == 2
     assert str(path) in _one_line_error(capfd)
+
+
+def test_compile_fills_the_cache_once_and_refuses_a_non_walk(tmp_path, monkeypatch,
+                                                            capsys) -> None:
+    """``predyn model compile CONFIG``: the walk's per-point derivatives compiled into an
+    empty cache without a solve; a second time nothing is made; another task is exit 2."""
+    from predyn.built_once import BuiltOnce
+    from predyn.transcription import point_blocks
+    from tests.conftest import sagittal_walk_data, write_config
+
+    monkeypatch.setenv("PREDYN_CACHE_DIR", str(tmp_path / "cache"))
+    # (a fresh process, as the command is: nothing loaded from another test's cache)
+    monkeypatch.setattr(point_blocks, "_LOADED", BuiltOnce(32))
+    config = write_config(tmp_path, sagittal_walk_data(4), "w.yaml")
+    assert main(["model", "compile", str(config)]) == 0
+    made = sorted(p.name for p in (tmp_path / "cache").glob("*.so"))
+    assert {n.split("_")[0] for n in made} == {"jac", "hess"}
+    assert f"compiled {len(made)} per-point" in capsys.readouterr().out
+    assert main(["model", "compile", str(config)]) == 0
+    assert "compiled 0 per-point" in capsys.readouterr().out
+    assert sorted(p.name for p in (tmp_path / "cache").glob("*.so")) == made
+    pendulum = Path(__file__).resolve().parents[1] / "configs" / "pendulum" / "case1.yaml"
+    assert main(["model", "compile", str(pendulum)]) == 2
+    assert "expected a walk or stride config" in capsys.readouterr().err

@@ -2,11 +2,14 @@
 
     predyn model build [--stature M] [--mass KG] [--kind human55|sagittal|sagittal-arms] --out PATH
     predyn model info PATH [--root fixed|free-flyer]
+    predyn model compile CONFIG
 """
 
 from __future__ import annotations
 
 import argparse
+import time
+from pathlib import Path
 
 from predyn.errors import InputError
 from predyn.skeleton.human55 import DEFAULT_MASS, DEFAULT_STATURE, write_human55, write_sagittal
@@ -42,6 +45,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="root joint added by Pinocchio (default fixed)")
     i.set_defaults(func=_info)
 
+    c = sub.add_parser("compile", help="compile a walk's per-point derivatives (once per "
+                       "machine)",
+                       description="Compile the per-point derivatives of a walk or stride "
+                                   "config's NLP (its model's inverse dynamics, contact, "
+                                   "passive moments) to C into predyn's cache, without "
+                                   "solving; every later walk of that model loads them "
+                                   "(transcription.compile_derivatives: auto). human55: "
+                                   "~30 s of gcc once, then 3-4x cheaper derivatives.")
+    c.add_argument("config", type=Path, help="walk or stride task file (YAML)")
+    c.set_defaults(func=_compile)
+
 
 def _build(args: argparse.Namespace) -> int:
     try:
@@ -61,4 +75,25 @@ def _build(args: argparse.Namespace) -> int:
 
 def _info(args: argparse.Namespace) -> int:
     print(format_model_info(model_info(args.path, root=args.root)))
+    return 0
+
+
+def _compile(args: argparse.Namespace) -> int:
+    from predyn.config import load_config
+    from predyn.dynamics.codegen import default_cache_dir
+    from predyn.errors import ConfigError
+    from predyn.tasks import TASKS
+
+    cfg = load_config(args.config)
+    runner = TASKS[cfg.task].runner
+    if runner != "predyn.tasks.walk.run":
+        raise ConfigError(f"expected a walk or stride config, got task {cfg.task!r}",
+                          file=str(args.config), key="task")
+    from predyn.tasks.walk.run import compile_derivatives
+
+    t0 = time.perf_counter()
+    made = compile_derivatives(cfg)
+    print(f"compiled {len(made)} per-point derivative libraries into {default_cache_dir()} "
+          f"in {time.perf_counter() - t0:.1f} s" + ("" if made else
+                                                      " (the cache had them all)"))
     return 0

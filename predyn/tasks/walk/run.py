@@ -734,6 +734,27 @@ def solve_from_library(pred: WalkPrediction, gait: gait_library.LibraryGait,
     return step
 
 
+def compile_derivatives(cfg: WalkConfig, log: TextIO | None = None) -> list[Path]:
+    """Compile the per-point derivatives of the walk's NLP into predyn's cache (as
+    ``transcription.compile_derivatives: always`` does) without solving; the libraries
+    made (those the cache had are not made again).
+
+    They depend on the model and its contact and passive elements, not on the mesh, the
+    task or the measure, so every later walk of this model with ``compile_derivatives:
+    auto`` (the default) loads them: human55's take ~33 s of gcc once per machine, and its
+    NLP's Jacobian and Hessian then cost 3-4x less per call (docs/walking.md, Speed).
+    """
+    from predyn.dynamics.codegen import default_cache_dir
+
+    before = set(default_cache_dir().glob("*.so"))
+    compiling = cfg.model_copy(update={"transcription": cfg.transcription.model_copy(
+        update={"compile_derivatives": "always", "first_nodes": None})})
+    compiling._source = config_path(cfg)
+    pred = build(compiling, None, log=log)
+    pred.study.transcription.transcribe(pred.problem, ground_start(pred, kinematic_guess(pred)))
+    return sorted(set(default_cache_dir().glob("*.so")) - before)
+
+
 #: Subfolder of a walk's output with the solution on the coarse mesh of a mesh refinement.
 COARSE_DIR = "coarse"
 
