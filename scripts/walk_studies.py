@@ -2,15 +2,16 @@
 
     python scripts/walk_studies.py ablation configs/walk_sagittal.yaml [--out DIR]
     python scripts/walk_studies.py mesh configs/walk_sagittal.yaml --nodes 12 24 36 48
+    python scripts/walk_studies.py mesh configs/walk.yaml --nodes 12 24 36 48 --first-nodes 12
     python scripts/walk_studies.py weights configs/walk_sagittal.yaml
 
 ablation: effort only -> + passive joint moments -> + actuator dynamics -> + foot distance
 -> + the passive moments' cost -> + the accelerations' cost (the shipped physiology) -> + a
-mesh twice as fine. mesh: the shipped config at several mesh
-sizes. Every row is ``predyn predict --cold`` of the config with the row's keys changed
-(printed), its folder kept under DIR, and its gait validated against the packaged normative
-data (``predyn compare``). The solver's progress goes to stderr; prints a table and ends with
-one JSON line.
+mesh twice as fine. mesh: the shipped config at several mesh sizes (``--first-nodes N``:
+each mesh finer than N refined from N intervals, ``transcription.first_nodes``). Every row
+is ``predyn predict --cold`` of the config with the row's keys changed (printed), its folder
+kept under DIR, and its gait validated against the packaged normative data (``predyn
+compare``). The solver's progress goes to stderr; prints a table and ends with one JSON line.
 """
 
 from __future__ import annotations
@@ -49,6 +50,15 @@ def with_keys(data: dict, keys: dict[str, object], file: str) -> dict:
     return apply_overrides(data, keys, file)
 
 
+def mesh_row(nodes: int, first_nodes: int | None) -> tuple[str, dict[str, object]]:
+    """The mesh study's row of ``nodes`` intervals, refined from ``first_nodes`` when that
+    is coarser."""
+    if first_nodes is None or nodes <= first_nodes:
+        return f"{nodes} intervals", {"transcription.nodes": nodes}
+    return (f"{nodes} from {first_nodes}", {"transcription.nodes": nodes,
+                                           "transcription.first_nodes": first_nodes})
+
+
 def predict(config: Path, data: dict, out: Path) -> dict[str, object]:
     """Run one walk cold from a config dict (paths relative to ``config``); summary and
     validation figures."""
@@ -84,6 +94,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("study", choices=("ablation", "mesh", "weights"))
     ap.add_argument("config", type=Path)
     ap.add_argument("--nodes", type=int, nargs="+", default=[12, 24, 36, 48])
+    ap.add_argument("--first-nodes", type=int, default=None, metavar="N",
+                    help="mesh: solve each mesh finer than N from a solve on N intervals "
+                         "(transcription.first_nodes)")
     ap.add_argument("--out", type=Path, default=Path("out/walk_studies"))
     args = ap.parse_args(argv)
     base = read_yaml(args.config)
@@ -98,7 +111,7 @@ def main(argv: list[str] | None = None) -> int:
                                                   "measure.acceleration_weight": a})
                 for p in WEIGHTS[0] for a in WEIGHTS[1]]
     else:
-        rows = [(f"{n} intervals", {"transcription.nodes": n}) for n in args.nodes]
+        rows = [mesh_row(n, args.first_nodes) for n in args.nodes]
     results = []
     print(f"{args.study} of {args.config}", flush=True)
     for k, (label, keys) in enumerate(rows):

@@ -52,7 +52,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                                    "passive moments) to C into predyn's cache, without "
                                    "solving; every later walk of that model loads them "
                                    "(transcription.compile_derivatives: auto). human55: "
-                                   "~30 s of gcc once, then 3-4x cheaper derivatives.")
+                                   "~40 s of gcc once, then 3-4x cheaper derivatives.")
     c.add_argument("config", type=Path, help="walk or stride task file (YAML)")
     c.set_defaults(func=_compile)
 

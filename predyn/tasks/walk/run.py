@@ -741,7 +741,7 @@ def compile_derivatives(cfg: WalkConfig, log: TextIO | None = None) -> list[Path
 
     They depend on the model and its contact and passive elements, not on the mesh, the
     task or the measure, so every later walk of this model with ``compile_derivatives:
-    auto`` (the default) loads them: human55's take ~33 s of gcc once per machine, and its
+    auto`` (the default) loads them: human55's take ~40 s of gcc once per machine, and its
     NLP's Jacobian and Hessian then cost 3-4x less per call (docs/walking.md, Speed).
     """
     from predyn.dynamics.codegen import default_cache_dir
