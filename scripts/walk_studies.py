@@ -3,13 +3,15 @@
     python scripts/walk_studies.py ablation configs/walk_sagittal.yaml [--out DIR]
     python scripts/walk_studies.py mesh configs/walk_sagittal.yaml --nodes 12 24 36 48
     python scripts/walk_studies.py mesh configs/walk.yaml --nodes 12 24 36 48 --first-nodes 12
+    python scripts/walk_studies.py mesh configs/walk.yaml --nodes 64 --from DIR
     python scripts/walk_studies.py weights configs/walk_sagittal.yaml
 
 ablation: effort only -> + passive joint moments -> + actuator dynamics -> + foot distance
 -> + the passive moments' cost -> + the accelerations' cost (the shipped physiology) -> + a
 mesh twice as fine. mesh: the shipped config at several mesh sizes (``--first-nodes N``:
-each mesh finer than N refined from N intervals, ``transcription.first_nodes``). Every row
-is ``predyn predict --cold`` of the config with the row's keys changed (printed), its folder
+each mesh finer than N refined from N intervals, ``transcription.first_nodes``; ``--from
+DIR``: each mesh solved warm from the walk folder DIR, as a refinement's fine mesh is). Every
+row is ``predyn predict --cold`` of the config with the row's keys changed (printed), its folder
 kept under DIR, and its gait validated against the packaged normative data (``predyn
 compare``). The solver's progress goes to stderr; prints a table and ends with one JSON line.
 """
@@ -59,13 +61,18 @@ def mesh_row(nodes: int, first_nodes: int | None) -> tuple[str, dict[str, object
                                            "transcription.first_nodes": first_nodes})
 
 
-def predict(config: Path, data: dict, out: Path) -> dict[str, object]:
-    """Run one walk cold from a config dict (paths relative to ``config``); summary and
+def predict(config: Path, data: dict, out: Path,
+            start: Path | None = None) -> dict[str, object]:
+    """Run one walk cold from a config dict (paths relative to ``config``), or warm from the
+    walk folder ``start`` (``walk.refine``: its NLP scaled from that solution); summary and
     validation figures."""
+    from predyn.solution import Solution
+
     cfg = config_from_data(data, config)
     t0 = time.perf_counter()
     # the solver's progress on stderr (a 55-DOF row runs for minutes); the table on stdout
-    sol = walk.run(cfg, out, log=sys.stderr, cold=True)
+    sol = (walk.run(cfg, out, log=sys.stderr, cold=True) if start is None
+           else walk.refine(cfg, Solution.load(start), out, sys.stderr, t0))
     row: dict[str, object] = {"converged": sol.converged, "iterations": sol.iterations,
                               "wall_s": round(time.perf_counter() - t0, 1),
                               "effort": sol.summary.get("effort"),
@@ -97,6 +104,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--first-nodes", type=int, default=None, metavar="N",
                     help="mesh: solve each mesh finer than N from a solve on N intervals "
                          "(transcription.first_nodes)")
+    ap.add_argument("--from", type=Path, default=None, dest="start", metavar="DIR",
+                    help="mesh: solve each mesh warm from this walk folder instead of cold")
     ap.add_argument("--out", type=Path, default=Path("out/walk_studies"))
     args = ap.parse_args(argv)
     base = read_yaml(args.config)
@@ -116,7 +125,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{args.study} of {args.config}", flush=True)
     for k, (label, keys) in enumerate(rows):
         out = args.out / f"{args.study}_{k}"
-        row = predict(args.config, with_keys(base, keys, str(args.config)), out)
+        row = predict(args.config, with_keys(base, keys, str(args.config)), out,
+                      args.start if args.study == "mesh" else None)
         row.update({"row": label, "keys": keys, "folder": str(out)})
         results.append(row)
         corr = row["correlation"]

@@ -915,8 +915,8 @@ def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa
     """
     held = arms_held_prediction(pred, out, log)
     if log is not None:
-        print("[stage] the arms held hanging first (declared ranges), then released",
-              file=log)
+        print("[stage] the arms held hanging first (declared ranges), then released"
+              + ("" if release else " on the next mesh"), file=log)
     first = held.study.solve(ground_start(held, guess))
     if not first.converged:
         if log is not None:
