@@ -183,6 +183,33 @@ def test_mirrored_end_loads_the_last_point_as_the_twin_of_the_first() -> None:
     assert np.allclose((P @ u)[0:3], u[12:15] * np.array([1, -1, 1]))
 
 
+def test_foot_distance_rows_of_the_distance_kind_are_squared_distances() -> None:
+    """Separation(kind="distance"): |p_l - p_r|^2 >= d^2 for every left/right pair (scaled
+    by POSITION_SCALE^2), as many rows as the lateral kind; another kind is an error."""
+    from predyn.task import Horizon, Problem, TorqueSquare
+    from predyn.transcription import HermiteSimpson
+
+    sk = _skeleton("human55")
+    pts = [p for p in POINTS if sk.model.existFrame(p.frame)]
+    contact = PointContact(sk, pts, _step_schedule(points=pts), end="mirror",
+                           separation=Separation("left", "right", 0.05, kind="distance"))
+    problem = Problem(sk, Horizon.fixed(0.5), TorqueSquare(), forces=[contact])
+    nlp = HermiteSimpson(4).transcribe(problem, lambda t: {
+        k: np.zeros((sk.nv, t.size)) for k in ("q", "v", "a", "tau")})
+    rows = nlp.constraint_groups["foot_distance"]
+    n_left = sum(p.group == "left" for p in pts)
+    assert rows.stop - rows.start == (2 * 4 + 1 - 1) * n_left * (len(pts) - n_left)
+    g = np.asarray(ca.Function("g", [nlp.x], [nlp.g])(nlp.x0)).ravel()[rows]
+    xyz = contact.positions_at(np.zeros((sk.nq, 1)))[:, 0]
+    left = [i for i, p in enumerate(pts) if p.group == "left"]
+    right = [i for i, p in enumerate(pts) if p.group == "right"]
+    squared = np.array([np.sum((xyz[:, i] - xyz[:, k]) ** 2) for i in left for k in right])
+    assert np.allclose(g[:squared.size] * 0.05**2, squared)
+    assert nlp.lbg[rows][0] == pytest.approx(1.0)
+    with pytest.raises(ValueError, match="expected 'lateral' or 'distance'"):
+        Separation("left", "right", 0.05, kind="sideways")
+
+
 def test_foot_distance_rows_keep_the_feet_apart() -> None:
     """y_l - y_r >= d for every left/right pair; none on a planar model."""
     from predyn.task import Horizon, Problem, TorqueSquare

@@ -200,6 +200,7 @@ def test_cycle_second_half_is_mirrored_step(result) -> None:
     ({"loads": [{"segment": "left_heel", "mass": 1.0}]}, "model"),  # one-sided: not symmetric
     ({"transcription": {"nodes": NODES, "compile_derivatives": "sometimes"}},
      "transcription.compile_derivatives"),
+    ({"contact": {"foot_separation": "sideways"}}, "contact.foot_separation"),
 ])
 def test_bad_input_exits_2(tmp_path: Path, override: dict, key: str) -> None:
     path = _config(tmp_path, **override)

@@ -27,8 +27,9 @@ ground's height (``envelope`` its smooth upper bound for unloaded points):
 * unloaded: f_p = 0 (bounds), z_p(q_j) >= envelope(x_p, y_p)   (no penetration)
 * clearance window of p, while no point of its group is loaded:
             z_p(q_j) >= envelope(x_p, y_p) + clearance.
-* separation (optional): y_a(q_j) - y_b(q_j) >= d for every point a of one group and b of
-  another (legs cannot pass through each other).
+* separation (optional), for every point a of one group and b of another (legs cannot pass
+  through each other): ``lateral``: y_a(q_j) - y_b(q_j) >= d; ``distance``:
+  |p_a(q_j) - p_b(q_j)| >= d.
 
 Everything is imposed on positions, nothing on velocities: position *and* velocity equalities
 on the same coordinates at every collocation point over-constrain a collocation of a curved
@@ -50,7 +51,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import casadi as ca
 import numpy as np
@@ -122,12 +123,20 @@ class ContactPoint:
 
 @dataclass(frozen=True)
 class Separation:
-    """Every point of group ``left`` at least ``distance`` (m) to the +y side of every point
-    of group ``right``, at every collocation point."""
+    """Groups ``left`` and ``right`` kept apart at every collocation point, by ``distance``
+    (m) between every point of one and every point of the other: to the +y side
+    (``kind="lateral"``), or in space (``"distance"``: the points' Euclidean distance, so
+    feet far apart fore-aft, as in double support, need no lateral gap)."""
 
     left: str
     right: str
     distance: float
+    kind: Literal["lateral", "distance"] = "lateral"
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("lateral", "distance"):
+            raise ValueError(f"Separation kind: expected 'lateral' or 'distance', got "
+                             f"{self.kind!r}")
 
 
 # -- the force element ----------------------------------------------------------------------
@@ -424,7 +433,8 @@ class PointContact(ForceElement):
         return x[2, col] - self.ground.stance_height(x[0, col], x[1, col], anchor_guess)
 
     def _impose_separation(self, traj: SymbolicTrajectory, x: ca.MX, M: int, P: int) -> None:
-        """y_a - y_b >= d for every pair of points a, b of the separated groups.
+        """y_a - y_b >= d (``lateral``) or |p_a - p_b|^2 >= d^2 (``distance``) for every
+        pair of points a, b of the separated groups.
 
         At the last point under a cyclic end the rows repeat the first point's (the image of
         a pair is a pair), so they are left out.
@@ -437,10 +447,15 @@ class PointContact(ForceElement):
         if not left or not right or len(lateral) < len(left) + len(right):
             return
         last = M - 1 if self.end_map() is not None else M
-        rows = [x[1, j * P + i] - x[1, j * P + k] for j in range(last) for i in left
-                for k in right]
-        traj.add_constraint("foot_distance", ca.vertcat(*rows) / POSITION_SCALE,
-                            lower=sep.distance / POSITION_SCALE, upper=np.inf)
+        pairs = [(j * P + i, j * P + k) for j in range(last) for i in left for k in right]
+        if sep.kind == "lateral":
+            rows = [x[1, a] - x[1, b] for a, b in pairs]
+            traj.add_constraint("foot_distance", ca.vertcat(*rows) / POSITION_SCALE,
+                                lower=sep.distance / POSITION_SCALE, upper=np.inf)
+            return
+        rows = [ca.sumsqr(x[:, a] - x[:, b]) for a, b in pairs]
+        traj.add_constraint("foot_distance", ca.vertcat(*rows) / POSITION_SCALE**2,
+                            lower=(sep.distance / POSITION_SCALE) ** 2, upper=np.inf)
 
     def loaded_set_rows(self, on: tuple[int, ...], q: np.ndarray,
                         prefer: tuple[tuple[int, int], ...] = ()) -> list[tuple[int, int]]:

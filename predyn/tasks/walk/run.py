@@ -259,7 +259,8 @@ def build(cfg: WalkConfig, out: Path | None = None,
                            clearance=cfg.contact.clearance,
                            end="periodic" if stride else "mirror",
                            separation=Separation("left", "right",
-                                                 cfg.contact.min_foot_distance))
+                                                 cfg.contact.min_foot_distance,
+                                                 kind=cfg.contact.foot_separation))
 
     try:
         mirror = mirror_map(skeleton)

@@ -76,9 +76,14 @@ class ContactConfig(Strict):
     force_regularization: Weight = 1e-2
     #: time constant t_c (s) of its force-rate term (see ContactForceSquare; 0: off)
     force_time_constant: Annotated[Real, Field(ge=0.0, le=0.2)] = 0.0
-    #: least lateral distance of every left-foot point to the left of every right-foot point
-    #: (m; 0: not imposed): the legs cannot pass through each other
+    #: least distance (m; 0: not imposed) between every left-foot and every right-foot point,
+    #: as ``foot_separation`` measures it: the legs cannot pass through each other
     min_foot_distance: Annotated[Real, Field(ge=0.0, le=0.3)] = 0.05
+    #: ``lateral``: every left-foot point that far to the left of every right-foot point, at
+    #: every collocation point (a floor on the step width too: the feet's inner edges that
+    #: far apart in double support); ``distance``: the points' distance in space, so feet
+    #: apart fore-aft need no lateral gap (docs/walking.md, Mesh study)
+    foot_separation: Literal["lateral", "distance"] = "lateral"
 
 
 class PassiveConfig(Strict):
