@@ -127,3 +127,11 @@ def test_compile_fills_the_cache_once_and_refuses_a_non_walk(tmp_path, monkeypat
     pendulum = Path(__file__).resolve().parents[1] / "configs" / "pendulum" / "case1.yaml"
     assert main(["model", "compile", str(pendulum)]) == 2
     assert "expected a walk or stride config" in capsys.readouterr().err
+    # a cache that cannot be written: told, exit 1, not "the cache had them all"
+    blocked = tmp_path / "blocked"
+    blocked.write_text("a file where the cache folder would be")
+    monkeypatch.setenv("PREDYN_CACHE_DIR", str(blocked))
+    monkeypatch.setattr(point_blocks, "_LOADED", BuiltOnce(32))
+    assert main(["model", "compile", str(config)]) == 1
+    err = capsys.readouterr().err
+    assert "not compiled" in err and str(blocked) in err.splitlines()[-1]

@@ -8,10 +8,11 @@
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from pathlib import Path
 
-from predyn.errors import InputError
+from predyn.errors import InputError, OutputError
 from predyn.skeleton.human55 import DEFAULT_MASS, DEFAULT_STATURE, write_human55, write_sagittal
 from predyn.skeleton.info import format_model_info, model_info
 
@@ -92,7 +93,10 @@ def _compile(args: argparse.Namespace) -> int:
     from predyn.tasks.walk.run import compile_derivatives
 
     t0 = time.perf_counter()
-    made = compile_derivatives(cfg)
+    made, in_use = compile_derivatives(cfg, log=sys.stderr)  # (gcc's progress, failures)
+    if not in_use:
+        raise OutputError(OSError("the per-point derivatives were not compiled (the reason "
+                                  "is the [compile] line above)"), str(default_cache_dir()))
     print(f"compiled {len(made)} per-point derivative libraries into {default_cache_dir()} "
           f"in {time.perf_counter() - t0:.1f} s" + ("" if made else
                                                       " (the cache had them all)"))

@@ -735,10 +735,12 @@ def solve_from_library(pred: WalkPrediction, gait: gait_library.LibraryGait,
     return step
 
 
-def compile_derivatives(cfg: WalkConfig, log: TextIO | None = None) -> list[Path]:
+def compile_derivatives(cfg: WalkConfig, log: TextIO | None = None) -> tuple[list[Path], bool]:
     """Compile the per-point derivatives of the walk's NLP into predyn's cache (as
     ``transcription.compile_derivatives: always`` does) without solving; the libraries
-    made (those the cache had are not made again).
+    made (those the cache had are not made again), and whether the NLP now runs compiled
+    ones (False: no compiler or no writable cache; each compilation and failure is told to
+    ``log``).
 
     They depend on the model and its contact and passive elements, not on the mesh, the
     task or the measure, so every later walk of this model with ``compile_derivatives:
@@ -746,14 +748,17 @@ def compile_derivatives(cfg: WalkConfig, log: TextIO | None = None) -> list[Path
     NLP's Jacobian and Hessian then cost 3-4x less per call (docs/walking.md, Speed).
     """
     from predyn.dynamics.codegen import default_cache_dir
+    from predyn.transcription import point_blocks
 
-    before = set(default_cache_dir().glob("*.so"))
+    before = set(default_cache_dir().glob("*.so")) if default_cache_dir().is_dir() else set()
     compiling = cfg.model_copy(update={"transcription": cfg.transcription.model_copy(
         update={"compile_derivatives": "always", "first_nodes": None})})
     compiling._source = config_path(cfg)
     pred = build(compiling, None, log=log)
-    pred.study.transcription.transcribe(pred.problem, ground_start(pred, kinematic_guess(pred)))
-    return sorted(set(default_cache_dir().glob("*.so")) - before)
+    nlp = pred.study.transcription.transcribe(pred.problem,
+                                              ground_start(pred, kinematic_guess(pred)))
+    in_use = point_blocks.uses_compiled(nlp.info.get("jac_g"), nlp.info.get("hess_lag"))
+    return sorted(set(default_cache_dir().glob("*.so")) - before), in_use
 
 
 #: Subfolder of a walk's output with the solution on the coarse mesh of a mesh refinement.
