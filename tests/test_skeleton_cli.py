@@ -108,7 +108,8 @@ def test_info_missing_or_invalid_file_exits_2_with_one_line(tmp_path, capfd, con
 def test_compile_fills_the_cache_once_and_refuses_a_non_walk(tmp_path, monkeypatch,
                                                             capsys) -> None:
     """``predyn model compile CONFIG``: the walk's per-point derivatives compiled into an
-    empty cache without a solve; a second time nothing is made; another task is exit 2."""
+    empty cache without a solve; a second time nothing is made; another task is exit 2; a
+    cache that cannot be written is exit 1 with the reason."""
     from predyn.built_once import BuiltOnce
     from predyn.transcription import point_blocks
     from tests.conftest import sagittal_walk_data, write_config
