@@ -29,6 +29,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # adduction bound at -5 deg
     python scripts/walk_probes.py toe-price [--out DIR]        # 55 DOF, the toe's actuator
                                                                # priced per N m as the arms'
+    python scripts/walk_probes.py feet-between-nodes DIR       # contact heights between
+                                                               # nodes, the feet's gaps, |q''|
     python scripts/walk_probes.py at-bounds DIR                # the DOF of a walk that
                                                                # reach their NLP bounds
     python scripts/walk_probes.py heel-off [--out DIR]         # 55 DOF, the schedule's heel
@@ -185,6 +187,9 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
 - ``girdle-load``: per side, the clavicle elevation torque (N m) that would hold the arm
   still at the walk's posture and with shoulder, elbow and wrist at 0, against the walk's
   active clavicle torque: how much of the girdle's load the arm's posture takes off.
+- ``feet-between-nodes``: from a walk folder alone (any, a study's too): the lowest contact
+  point between nodes, the least lateral gap and distance between the feet at the
+  collocation points, and the largest joint acceleration and its DOF.
 - ``toe-price``: ``configs/walk.yaml`` with the toe's actuator priced per N m as the arms'
   (``TOE_PRICE``: 959 (50 / 150)^2; PredSim's MTP is passive), from the library entry and
   cold: the toes no longer held up through swing, but the push-off and knee swing weaker.
@@ -891,6 +896,44 @@ def at_bounds(folder: Path) -> dict[str, object]:
     return rows
 
 
+#: feet-between-nodes: instants at which the step's contact points are sampled
+BETWEEN_NODES_SAMPLES = 2001
+
+
+def feet_between_nodes(folder: Path) -> dict[str, object]:
+    """From a walk folder alone (its solution, model and contact frames): the lowest height
+    of any contact point at BETWEEN_NODES_SAMPLES instants of the step (between nodes too,
+    m), the least lateral gap (y_left - y_right) and the least distance between a left-foot
+    and a right-foot point at the collocation points (m), and the largest |q''| (rad/s^2)
+    with its DOF."""
+    from predyn.dynamics import frame_placement
+    from predyn.skeleton import Skeleton
+
+    step = Solution.load(folder)
+    summary = json.loads((folder / "summary.json").read_text())
+    model = Skeleton.from_urdf(step.model_path, root=step.root, visuals=False).model
+    frames = summary["contact_frames"]
+
+    def positions(q: np.ndarray) -> np.ndarray:  # (3, points, frames)
+        return np.stack([np.asarray(frame_placement(model, f).map(q.shape[1])(q)[0])
+                         for f in frames], axis=2)
+
+    fine = positions(step.sample(np.linspace(0.0, step.final_time, BETWEEN_NODES_SAMPLES))["q"])
+    at = positions(step.q)
+    left = [i for i, f in enumerate(frames) if f.startswith("left_")]
+    right = [i for i, f in enumerate(frames) if f.startswith("right_")]
+    lateral = at[1][:, left][:, :, None] - at[1][:, right][:, None, :]
+    apart = np.linalg.norm(at[:, :, left][:, :, :, None] - at[:, :, right][:, :, None, :],
+                           axis=0)
+    a = np.abs(step.a)
+    k = int(np.argmax(a.max(axis=1)))
+    return {"contact points": {"lowest_height_between_nodes_m": float(fine[2].min()),
+                               "least_lateral_gap_m": float(lateral.min()),
+                               "least_distance_m": float(apart.min())},
+            "accelerations": {"largest_rad_s2": float(a[k].max()),
+                              "dof": step.dof_names[k]}}
+
+
 #: shoulder-bound's declared abduction range (deg; it applies to both sides)
 SHOULDER_BOUND = {"left_shoulder_abduction": [-5.0, 180.0]}
 
@@ -964,6 +1007,7 @@ FOLDER_PROBES = {"free-moment": (1, free_moment), "yaw-momentum": (1, yaw_moment
                  "effort-split": (2, effort_split), "power-from": (1, power_from),
                  "arms-down-from": (1, arms_down_from), "at-bounds": (1, at_bounds),
                  "girdle-load": (1, girdle_load), "yaw-chain": (1, yaw_chain),
+                 "feet-between-nodes": (1, feet_between_nodes),
                  "arm-clearance": (1, arm_clearance)}
 #: folder probes that solve from their folder, writing under --out too
 SOLVE_FROM_FOLDER = ("power-from", "arms-down-from")
@@ -975,6 +1019,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("folders", nargs="*", type=Path,
                     help="walk result folders: one for free-moment, yaw-momentum, "
                          "ground-yaw, yaw-chain, at-bounds, girdle-load, arm-clearance, "
+                         "feet-between-nodes, "
                          "power-from and arms-down-from (the start), two for effort-split")
     ap.add_argument("--out", type=Path, default=Path("out/walk_probes"))
     args = ap.parse_args(argv)

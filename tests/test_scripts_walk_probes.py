@@ -219,3 +219,26 @@ def test_toe_price_prices_the_toe_as_the_arms_and_nothing_else(tmp_path: Path,
                                                     probes.TOE_PRICE}
     assert seen["library"][1].name == "human55_walk_1.3" and seen["cold"][1] is None
     assert seen["cold"][0]["solver.initial_guess"] == "sagittal"
+
+
+def test_feet_between_nodes_reads_a_folder_alone(tmp_path: Path) -> None:
+    """feet-between-nodes: the least foot distance at the collocation points is the
+    contact element's own positions' (the walk built again), the lowest height between
+    nodes is no higher than at the nodes, and the largest |q''| is the solution's."""
+    config = write_config(tmp_path, sagittal_walk_data(10, solver=SMALL_WALK_SOLVER), "w.yaml")
+    assert main(["predict", str(config), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    probes = _walk_probes()
+    rows = probes.feet_between_nodes(tmp_path / "out")
+    step = Solution.load(tmp_path / "out")
+    pred = probes.walk_of(tmp_path / "out")
+    x = pred.contact.positions_at(step.q)  # (3, collocation points, contact points)
+    left, right = pred.contact.group_indices("left"), pred.contact.group_indices("right")
+    apart = min(np.linalg.norm(x[:, j, a] - x[:, j, b]) for j in range(x.shape[1])
+                for a in left for b in right)
+    feet = rows["contact points"]
+    assert feet["least_distance_m"] == pytest.approx(apart, abs=1e-9)
+    assert feet["least_lateral_gap_m"] <= feet["least_distance_m"] + 1e-12
+    assert feet["lowest_height_between_nodes_m"] <= float(x[2].min()) + 1e-9
+    k = step.dof_names.index(rows["accelerations"]["dof"])
+    assert rows["accelerations"]["largest_rad_s2"] == pytest.approx(np.abs(step.a).max())
+    assert np.abs(step.a[k]).max() == pytest.approx(np.abs(step.a).max())

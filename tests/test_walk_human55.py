@@ -246,6 +246,28 @@ def test_a_walk_not_started_from_its_own_gait_holds_its_arms_first(
     assert reached == [("55-DOF model from the sagittal stage", first_nodes is None)]
 
 
+def test_a_walk_ended_at_its_held_solve_is_reported_as_the_held_nlp(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """run(release_arms=False): the held solve is post-processed with the held prediction
+    (its arm weights), a released one with the config's."""
+    from types import SimpleNamespace
+
+    data = human55_walk_data(4)
+    data["solver"] = {**data["solver"], "progress_every": 0, "initial_guess": "pattern"}
+    cfg = load_config(write_config(tmp_path, data, "p.yaml"))
+    reported: list[dict] = []
+    for held in (True, False):
+        summary = {walk.ARMS_HELD_KEY: True} if held else {}
+        monkeypatch.setattr(walk, "solve_from", lambda *a, s=summary: SimpleNamespace(
+            summary=dict(s)))
+        monkeypatch.setattr(walk, "postprocess", lambda pred, step, out, t0, plots: (
+            reported.append(pred.config.joint_weights()) or (step, None)))
+        walk.run(cfg, tmp_path / "out", log=None, release_arms=not held)
+    held_weights, own = reported
+    assert held_weights["left_shoulder_flexion"] == walk.HELD_ARM_PRICE
+    assert own == cfg.joint_weights()
+
+
 def test_the_held_solve_ends_a_walk_that_does_not_release_its_arms(
         monkeypatch: pytest.MonkeyPatch) -> None:
     """``solve_arms_held_first(release=False)``: the held solve, marked as held, and no

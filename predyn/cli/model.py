@@ -12,7 +12,7 @@ import sys
 import time
 from pathlib import Path
 
-from predyn.errors import InputError, OutputError
+from predyn.errors import InputError
 from predyn.skeleton.human55 import DEFAULT_MASS, DEFAULT_STATURE, write_human55, write_sagittal
 from predyn.skeleton.info import format_model_info, model_info
 
@@ -83,20 +83,18 @@ def _compile(args: argparse.Namespace) -> int:
     from predyn.config import load_config
     from predyn.dynamics.codegen import default_cache_dir
     from predyn.errors import ConfigError
-    from predyn.tasks import TASKS
+    from predyn.tasks import runner_of
 
     cfg = load_config(args.config)
-    runner = TASKS[cfg.task].runner
-    if runner != "predyn.tasks.walk.run":
+    runner = runner_of(cfg.task, str(args.config))  # (a task whose files are not predictions)
+    if not hasattr(runner, "compile_derivatives"):
         raise ConfigError(f"expected a walk or stride config, got task {cfg.task!r}",
                           file=str(args.config), key="task")
-    from predyn.tasks.walk.run import compile_derivatives
-
     t0 = time.perf_counter()
-    made, in_use = compile_derivatives(cfg, log=sys.stderr)  # (gcc's progress, failures)
+    made, in_use = runner.compile_derivatives(cfg, log=sys.stderr)  # (gcc's progress, failures)
     if not in_use:
-        raise OutputError(OSError("the per-point derivatives were not compiled (the reason "
-                                  "is the [compile] line above)"), str(default_cache_dir()))
+        raise OSError(0, "the per-point derivatives were not compiled (the reason is the "
+                         "[compile] line above)", str(default_cache_dir()))
     print(f"compiled {len(made)} per-point derivative libraries into {default_cache_dir()} "
           f"in {time.perf_counter() - t0:.1f} s" + ("" if made else
                                                       " (the cache had them all)"))

@@ -679,7 +679,11 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
     step = solve_from(pred, guess, out, log, release_arms)
     if start == "sagittal":
         step = with_earlier(step, first, "sagittal stage")
-    step, _ = postprocess(pred, step, out, t0, plots)
+    # a walk ended at its held solve is reported as the NLP it was solved in (its measure's
+    # weights, its declared arm ranges), not as the config's
+    solved_in = (arms_held_prediction(pred, out, None) if step.summary.get(ARMS_HELD_KEY)
+                 else pred)
+    step, _ = postprocess(solved_in, step, out, t0, plots)
     return step
 
 
@@ -751,10 +755,8 @@ def compile_derivatives(cfg: WalkConfig, log: TextIO | None = None) -> tuple[lis
     from predyn.transcription import point_blocks
 
     before = set(default_cache_dir().glob("*.so")) if default_cache_dir().is_dir() else set()
-    compiling = cfg.model_copy(update={"transcription": cfg.transcription.model_copy(
-        update={"compile_derivatives": "always", "first_nodes": None})})
-    compiling._source = config_path(cfg)
-    pred = build(compiling, None, log=log)
+    pred = build(with_transcription(cfg, compile_derivatives="always", first_nodes=None),
+                 None, log=log)
     nlp = pred.study.transcription.transcribe(pred.problem,
                                               ground_start(pred, kinematic_guess(pred)))
     in_use = point_blocks.uses_compiled(nlp.info.get("jac_g"), nlp.info.get("hess_lag"))
@@ -780,16 +782,20 @@ ARMS_RELEASED_ON_FINE_MESH = True
 COARSE_TOLERANCE = 1e-4
 
 
+def with_transcription(cfg: WalkConfig, **keys: object) -> WalkConfig:
+    """The config with these ``transcription`` keys changed (a copy keeps the file its
+    paths are relative to)."""
+    return cfg.model_copy(update={"transcription": cfg.transcription.model_copy(update=keys)})
+
+
 def on_mesh(cfg: WalkConfig, nodes: int, tolerance: float | None = None) -> WalkConfig:
     """The config on ``nodes`` intervals, without mesh refinement (``tolerance``: IPOPT's,
     instead of the config's)."""
-    update: dict[str, object] = {"transcription": cfg.transcription.model_copy(
-        update={"nodes": nodes, "first_nodes": None})}
-    if tolerance is not None:
-        update["solver"] = cfg.solver.model_copy(update={"tolerance": tolerance})
-    coarse = cfg.model_copy(update=update)
-    coarse._source = config_path(cfg)
-    return coarse
+    coarse = with_transcription(cfg, nodes=nodes, first_nodes=None)
+    if tolerance is None:
+        return coarse
+    return coarse.model_copy(update={"solver": cfg.solver.model_copy(
+        update={"tolerance": tolerance})})
 
 
 def refine(cfg: WalkConfig, coarse: Solution, out: Path, log: TextIO | None,
@@ -834,12 +840,10 @@ def solve_warm_from(cfg: WalkConfig, start: Solution, out: Path | None, log: Tex
     (the solve ``start`` came from, its stage name), for :func:`with_earlier`."""
     pred = build(cfg, out, log=log)
     pred.study.name = f"{pred.skeleton.nv}-DOF model, {cfg.transcription.nodes} intervals"
-    if not scales_from_start:
-        pred.study = with_scales_of(pred.study, ground_start(pred, kinematic_guess(pred)))
+    pattern = None if scales_from_start else ground_start(pred, kinematic_guess(pred))
     # (placed last: a stair's ground is the one placed under this start)
     begin = ground_start(pred, start.resampled_guess(pred.horizon_time))
-    if scales_from_start:
-        pred.study = with_scales_of(pred.study, begin)
+    pred.study = with_scales_of(pred.study, begin if pattern is None else pattern)
     step = pred.study.solve(begin, warm_start=True, keep_failed=out)
     if label is not None:
         step.summary["start"] = label
