@@ -16,7 +16,14 @@ contact:
   forefoot_points: [met1, met5, toe]
   schedule: {foot_flat: 0.08, heel_off: 0.31, toe_off: 0.60}
   clearance: 0.015
-  min_foot_distance: 0.05   # m, every left-foot point left of every right-foot point
+  # Legs cannot pass through each other: every left-foot point at least 5 cm from every
+  # right-foot point in space, imposed last (each NLP solved without the rows first, then
+  # with them from that solution and its multipliers). Imposed sideways (`lateral`) the rows
+  # floor the step width at ~0.13 m and the finer meshes widen it to 0.19-0.30 m; from the
+  # start, IPOPT's path ends in a wider-stepping, costlier walk (docs/walking.md, Mesh study).
+  min_foot_distance: 0.05   # m
+  foot_separation: distance
+  foot_separation_last: true
 ground: {kind: incline, angle: 5.0}   # deg; negative: downhill
 # The performance measure: the effort of the actuators, plus what stretched tissue and fast
 # segment motions cost (PredSim's passive-torque and acceleration terms, Falisse et al. 2019;
@@ -59,9 +66,12 @@ measure:
 arm_clearance: true
 passive_moments: {scale: 1.0, legs: riener-edrich, mtp: dhondt2024}
 actuators: {time_constant: 0.035}
-# 12 intervals (44 ms each): the 55-DOF cost per iteration grows with the mesh (docs/walking.md).
+# 24 intervals (22 ms each), solved cold on 12 first: the mesh study's (docs/walking.md, Mesh
+# study): from 24 to 48 intervals the step widens 0.084 -> 0.092 m, the knee's swing peak
+# rises 57 -> 60 deg, the effort 6 %; at 12 the step is 1 cm wide. A library start solves
+# the 24 intervals at once.
 # torque_scale_floor: an unloaded torque (a hanging arm) is scaled by at least 10 % of its limit.
-transcription: {nodes: 12, torque_scale_floor: 0.1}
+transcription: {nodes: 24, first_nodes: 12, torque_scale_floor: 0.1}
 # initial_guess: library starts from the nearest solved gait shipped with predyn
 # (predyn/data/gaits, docs/walking.md "Initial guess"); with `predict --cold` or no match it
 # solves the walk on the sagittal model first (a few seconds) and starts from its motion.

@@ -7,6 +7,7 @@ solves it (optionally feasibility first, optionally from several starts) and ret
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import sys
 import time
@@ -17,13 +18,32 @@ from typing import TextIO
 import numpy as np
 
 from predyn.errors import SolverFailure
-from predyn.solution import Solution
+from predyn.solution import Solution, with_earlier
 from predyn.solve import IpoptSolver, SolverResult
+from predyn.solve.multipliers import fitted as multipliers_fitted
+from predyn.solve.multipliers import with_layout as multipliers_with_layout
 from predyn.solve.stop import STOP
 from predyn.task.guess import GuessProvider, interpolated_guess, perturbed_guess
 from predyn.task.measures import Constant
 from predyn.task.problem import Problem
 from predyn.transcription import NLP, HermiteSimpson, Transcription
+
+
+@dataclass(frozen=True)
+class RelaxedFirst:
+    """A continuation in the constraints: ``problem`` (the study's problem without a set of
+    constraints, e.g. the feet's separation) solved first, and the study's problem then
+    warm from its solution and its multipliers, the rows it adds started at zero
+    (:mod:`predyn.solve.multipliers`).
+
+    For a non-convex constraint set (two feet kept apart) the path decides which optimum a
+    solve ends in: where the relaxed optimum meets the rows, it is a KKT point of the full
+    problem (the rows inactive, their multipliers zero) and the second solve stays there.
+    ``stage`` names the first solve in the progress and in ``summary["earlier_solves"]``.
+    """
+
+    problem: Problem
+    stage: str
 
 
 @dataclass
@@ -45,6 +65,9 @@ class Study:
             restarts; ``summary["restarts"]`` counts them.
         log: where progress lines go (stdout by default; None for silence).
         name: what the progress calls this study (a stage of a longer run: "sagittal stage").
+        relaxed_first: a continuation in the constraints (:class:`RelaxedFirst`): each start
+            solves that problem (``problem`` without a constraint set) first, and
+            ``problem`` from its solution and multipliers.
     """
 
     problem: Problem
@@ -55,6 +78,7 @@ class Study:
     restarts: int = 0
     log: TextIO | None = field(default_factory=lambda: sys.stdout)
     name: str = ""
+    relaxed_first: RelaxedFirst | None = None
 
     def solve(self, guess: GuessProvider | None = None,
               keep_failed: str | Path | None = None, raise_on_failure: bool = False,
@@ -70,8 +94,10 @@ class Study:
         under the solver's own options). From the default mu = 0.1 IPOPT first pushes a
         converged start far from its active bounds and loses most of the benefit.
         ``multipliers`` (with ``warm_start``): ``lam_x``, ``lam_g`` of an earlier solve of the
-        same NLP (``Solution.multipliers``); IPOPT starts from them when the NLP has their
-        shape, else they are ignored (``summary["multipliers_warm_start"]`` says which).
+        same NLP (``Solution.multipliers``), or of an NLP of the same unknowns whose
+        constraints differ by whole blocks (matched by name, the new rows from zero:
+        :mod:`predyn.solve.multipliers`); IPOPT starts from them when they fit, else they
+        are ignored (``summary["multipliers_warm_start"]`` says which).
         """
         if warm_start:
             warm = dataclasses.replace(
@@ -97,10 +123,9 @@ class Study:
                                         start, label=f"feasibility (start {k})")
                 if feas.converged:
                     start = feas.resampled_guess(feas.final_time)
-            sol = self._solve_once(self.problem, start,
-                                   label=f"start {k}" if self.multistart else "",
-                                   multipliers=None if k or self.feasibility_first
-                                   else multipliers)
+            sol = self._solve_staged(start, label=f"start {k}" if self.multistart else "",
+                                     multipliers=None if k or self.feasibility_first
+                                     else multipliers)
             sol.summary["start"] = k
             objectives.append(sol.objective if sol.converged else None)
             if best is None or _better(sol, best):
@@ -121,6 +146,32 @@ class Study:
                 raise SolverFailure(best.summary.get("reason", best.status), status=best.status,
                                     path=where)
         return best
+
+    def _solve_staged(self, start: GuessProvider, label: str,
+                      multipliers: dict[str, np.ndarray] | None) -> Solution:
+        """The problem from ``start``, through :attr:`relaxed_first` when there is one."""
+        relaxed = self.relaxed_first
+        if relaxed is None:
+            return self._solve_once(self.problem, start, label, multipliers)
+        study = self
+        if self.transcription.scale_guess is None:
+            # both NLPs scaled from the start: the first's multipliers are then the second's
+            transcription = copy.copy(self.transcription)
+            transcription.scale_guess = start
+            study = dataclasses.replace(self, transcription=transcription)
+        stage = relaxed.stage
+        first = study._solve_once(relaxed.problem, start,
+                                  " · ".join(p for p in (label, stage) if p), multipliers)
+        if not first.converged:
+            if self.log is not None and self.solver.progress_every:
+                print(f"[{stage}] did not converge; solving the problem from the start",
+                      file=self.log)
+            return with_earlier(self._solve_once(self.problem, start, label), first, stage)
+        warm = dataclasses.replace(study, solver=dataclasses.replace(
+            study.solver, options={**WARM_START_OPTIONS, **study.solver.options}))
+        return with_earlier(warm._solve_once(self.problem,
+                                             first.resampled_guess(first.final_time), label,
+                                             first.multipliers), first, stage)
 
     def _solve_once(self, problem: Problem, guess: GuessProvider, label: str,
                     multipliers: dict[str, np.ndarray] | None = None) -> Solution:
@@ -153,16 +204,19 @@ class Study:
                   f"{nlp.info['n_constraints']} constraints", file=self.log)
         solver = dataclasses.replace(self.solver, stream=self.log, title=title) if self.log \
             else self.solver
-        lam = multipliers
-        if lam is not None and (np.size(lam.get("lam_x", ())) != nlp.x.shape[0]
-                                or np.size(lam.get("lam_g", ())) != nlp.g.shape[0]):
-            lam = None  # another NLP's: only its own multipliers fit
+        blocks = nlp.info.get("constraint_blocks")
+        # the same NLP's multipliers, or another's of the same unknowns matched block by
+        # block (a continuation that adds a constraint set): the rows it adds start at 0
+        lam, new_rows = multipliers_fitted(multipliers, nlp.x.shape[0], nlp.g.shape[0],
+                                           blocks)
         result = (solver.solve(nlp, lam["lam_x"], lam["lam_g"]) if lam is not None
                   else solver.solve(nlp))
         sol = self._to_solution(problem, nlp, result, build_s)
         sol.summary["multipliers_warm_start"] = lam is not None
+        if lam is not None and new_rows:
+            sol.summary["multipliers_new_rows"] = new_rows
         if result.lam_x is not None:
-            sol.multipliers = {"lam_x": result.lam_x, "lam_g": result.lam_g}
+            sol.multipliers = multipliers_with_layout(result.lam_x, result.lam_g, blocks)
         return sol
 
     def _to_solution(self, problem: Problem, nlp: NLP, result: SolverResult,

@@ -54,9 +54,10 @@ def with_keys(data: dict, keys: dict[str, object], file: str) -> dict:
 
 def mesh_row(nodes: int, first_nodes: int | None) -> tuple[str, dict[str, object]]:
     """The mesh study's row of ``nodes`` intervals, refined from ``first_nodes`` when that
-    is coarser."""
+    is coarser, else solved on its mesh directly (whatever the config's own refinement)."""
     if first_nodes is None or nodes <= first_nodes:
-        return f"{nodes} intervals", {"transcription.nodes": nodes}
+        return f"{nodes} intervals", {"transcription.nodes": nodes,
+                                      "transcription.first_nodes": None}
     return (f"{nodes} from {first_nodes}", {"transcription.nodes": nodes,
                                            "transcription.first_nodes": first_nodes})
 

@@ -135,16 +135,22 @@ def test_an_entry_s_multipliers_apply_only_under_its_own_measure(library,
                                                                  tmp_path: Path) -> None:
     """Its multipliers go to tasks of its NLP (its own, a nearby speed), not to the same task
     under other measure weights or other per-DOF joint weights (another optimum, whose
-    multipliers these are not), nor to another ground."""
+    multipliers these are not), nor to another ground or other foot separation rows."""
     lib, _ = library
     (entry,) = gait_library.entries(lib)
     base_measure = sagittal_walk_data(12)["measure"]
+    base_contact = sagittal_walk_data(12).get("contact", {})
     for changes, applies in (({}, True), ({"speed": 1.35}, True),
                              ({"measure": {"kind": "effort", "passive_weight": 1.0,
                                            "acceleration_weight": 0.01}}, False),
                              ({"measure": {**base_measure,
                                            "joint_weights": {"l5s1_flexion": 0.5}}}, False),
-                             ({"ground": {"kind": "incline", "angle": 5.0}}, False)):
+                             ({"ground": {"kind": "incline", "angle": 5.0}}, False),
+                             # other separation rows (of the same name) or imposed last
+                             ({"contact": {**base_contact, "foot_separation": "distance"}},
+                              False),
+                             ({"contact": {**base_contact, "foot_separation_last": True}},
+                              False)):
         pred = walk.build(load_config(_config(tmp_path, "t", **changes)), tmp_path / "o",
                           log=None)
         assert entry.multipliers_apply(pred) is applies, changes

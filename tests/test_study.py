@@ -1,5 +1,7 @@
 """Study options: feasibility first, multistart, failures."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -155,3 +157,35 @@ def test_warm_start_with_multipliers(pendulum, true_motion):
     other = Study(problem, HermiteSimpson(30), IpoptSolver(), log=None).solve(
         cold.resampled_guess(1.79), warm_start=True, multipliers=cold.multipliers)
     assert other.converged and other.summary["multipliers_warm_start"] is False
+
+
+def test_relaxed_first_solves_without_a_constraint_set_then_with_it(pendulum, true_motion):
+    """A continuation in the constraints: the relaxed optimum that meets the added rows is
+    kept (the second solve starts at a KKT point with their multipliers at zero); one that
+    does not is moved to the full problem's optimum."""
+    from predyn.study import RelaxedFirst
+    from predyn.task import StateResponse
+
+    relaxed = _problem(pendulum, true_motion, 1.0)
+    free = Study(relaxed, HermiteSimpson(30), IpoptSolver(), log=None).solve()
+    assert free.converged
+    q_mid = free.resampled_guess(1.0)(np.array([0.5]))["q"][:, 0]
+    for target, kept in ((q_mid, True), (q_mid + 0.3, False)):
+        full = dataclasses.replace(relaxed, constraints=[*relaxed.constraints,
+                                                         StateResponse(0.5, q=target)])
+        direct = Study(full, HermiteSimpson(30), IpoptSolver(), log=None).solve()
+        staged = Study(full, HermiteSimpson(30), IpoptSolver(), log=None,
+                       relaxed_first=RelaxedFirst(relaxed, "without the state response")
+                       ).solve()
+        assert staged.converged and direct.converged
+        assert staged.objective == pytest.approx(direct.objective, rel=1e-6)
+        [record] = staged.summary["earlier_solves"]
+        assert record["stage"] == "without the state response"
+        assert record["objective"] == pytest.approx(free.objective, rel=1e-6)
+        assert staged.summary["multipliers_warm_start"] is True
+        assert staged.summary["multipliers_new_rows"] == 1
+        if kept:
+            assert staged.iterations <= 2
+            assert staged.objective == pytest.approx(free.objective, rel=1e-6)
+        else:
+            assert staged.objective > free.objective * 1.01

@@ -225,8 +225,17 @@ def test_foot_distance_rows_keep_the_feet_apart() -> None:
             k: np.zeros((sk.nv, t.size)) for k in ("q", "v", "a")} | {
             "tau": np.zeros((sk.nv, t.size))})
         assert ("foot_distance" in nlp.constraint_groups) is expected
+        assert contact.separates() is expected
         if not expected:
             continue
+        # without them: the same unknowns and the other rows, the element itself unchanged
+        relaxed = contact.without_separation()
+        assert not relaxed.separates() and contact.separates()
+        other = HermiteSimpson(4).transcribe(
+            Problem(sk, Horizon.fixed(0.5), TorqueSquare(), forces=[relaxed]),
+            lambda t, sk=sk: {k: np.zeros((sk.nv, t.size)) for k in ("q", "v", "a", "tau")})
+        assert other.x.shape == nlp.x.shape
+        assert set(nlp.constraint_groups) - set(other.constraint_groups) == {"foot_distance"}
         rows = nlp.constraint_groups["foot_distance"]
         n_left = sum(p.group == "left" for p in pts)
         assert rows.stop - rows.start == (2 * 4 + 1 - 1) * n_left * (len(pts) - n_left)

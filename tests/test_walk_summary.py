@@ -53,7 +53,8 @@ def test_the_report_counts_the_iterations_of_every_solve_of_a_run() -> None:
     is their sum, each stage named, a stage that did not converge said so."""
     from types import SimpleNamespace
 
-    from predyn.tasks.walk.run import report, with_earlier
+    from predyn.solution import with_earlier
+    from predyn.tasks.walk.run import report
 
     def solve(iterations: int, converged: bool = True) -> SimpleNamespace:
         return SimpleNamespace(converged=converged, status="Solve_Succeeded",

@@ -6,6 +6,8 @@ from predyn.solution.solution import (
     Solution,
     copy_solution,
     read_summary,
+    with_earlier,
 )
 
-__all__ = ["SOLUTION_FILE", "SUMMARY_FILE", "Solution", "copy_solution", "read_summary"]
+__all__ = ["SOLUTION_FILE", "SUMMARY_FILE", "Solution", "copy_solution", "read_summary",
+           "with_earlier"]

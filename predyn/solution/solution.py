@@ -360,3 +360,18 @@ def _json_default(obj: object) -> object:
     if isinstance(obj, Path):
         return str(obj)
     raise TypeError(f"cannot write {type(obj).__name__} to JSON")
+
+
+def with_earlier(solution: Solution, earlier: Solution, stage: str) -> Solution:
+    """``solution`` with ``earlier``, the solve it was started from, on record as ``stage``
+    (``summary["earlier_solves"]``, in the order they ran: ``earlier``'s own first), so that
+    a run's report counts every solve's iterations, not the last one's alone."""
+    if not earlier.converged:
+        stage = f"{stage} (not converged)"
+    record = {"stage": stage, "status": earlier.status, "iterations": int(earlier.iterations),
+              "solve_time_s": float(earlier.solve_time_s),
+              "objective": float(earlier.objective)}
+    solution.summary["earlier_solves"] = (list(earlier.summary.get("earlier_solves", []))
+                                          + [record]
+                                          + list(solution.summary.get("earlier_solves", [])))
+    return solution

@@ -641,6 +641,10 @@ class HermiteSimpson(Transcription):
                    constraint_groups=groups, unpack=unpack, expandable=expandable,
                    info={"nodes": N, "points": M, "n_variables": int(x.shape[0]),
                          "n_constraints": int(g.shape[0]), "objective_nominal": nominal,
+                         # g's blocks in order, as added (a name may repeat): what another
+                         # NLP's multipliers are matched by (predyn.solve.multipliers)
+                         "constraint_blocks": [(c[0], int(c[1].shape[0]))
+                                               for c in traj._cons],
                          "eom_scale_flat": np.tile(eom_scale, M), "hess_lag": hess_lag,
                          "jac_g": jac_g, "torque_bounds": not traj.eliminate_torques,
                          "regularization": None if smoothing is None else ca.Function(

@@ -49,6 +49,7 @@ rows make the constraint Jacobian rank deficient (IPOPT: "error in step computat
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Literal
@@ -432,6 +433,23 @@ class PointContact(ForceElement):
             return self._above(x, col, "height")
         return x[2, col] - self.ground.stance_height(x[0, col], x[1, col], anchor_guess)
 
+    def separates(self) -> bool:
+        """Whether the element imposes separation rows: a separation of positive distance
+        between two groups with points, every one of which can move sideways (not on a
+        planar model)."""
+        sep = self.separation
+        if sep is None or sep.distance <= 0:
+            return False
+        left, right = self.group_indices(sep.left), self.group_indices(sep.right)
+        return bool(left and right
+                    and all(self.lateral_free[i] for i in left + right))
+
+    def without_separation(self) -> PointContact:
+        """This element without its separation rows (the same unknowns and other rows)."""
+        relaxed = copy.copy(self)
+        relaxed.separation = None
+        return relaxed
+
     def _impose_separation(self, traj: SymbolicTrajectory, x: ca.MX, M: int, P: int) -> None:
         """y_a - y_b >= d (``lateral``) or |p_a - p_b|^2 >= d^2 (``distance``) for every
         pair of points a, b of the separated groups.
@@ -439,13 +457,10 @@ class PointContact(ForceElement):
         At the last point under a cyclic end the rows repeat the first point's (the image of
         a pair is a pair), so they are left out.
         """
+        if not self.separates():
+            return
         sep = self.separation
-        if sep is None or sep.distance <= 0:
-            return
         left, right = self.group_indices(sep.left), self.group_indices(sep.right)
-        lateral = [i for i in left + right if self.lateral_free[i]]
-        if not left or not right or len(lateral) < len(left) + len(right):
-            return
         last = M - 1 if self.end_map() is not None else M
         pairs = [(j * P + i, j * P + k) for j in range(last) for i in left for k in right]
         if sep.kind == "lateral":

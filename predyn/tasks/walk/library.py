@@ -29,7 +29,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from predyn.solution import Solution
+from predyn.solve.multipliers import BLOCK_NAMES, BLOCK_ROWS, with_layout
 from predyn.task.contact import same_ground
+from predyn.tasks.walk.schema import ContactConfig
 
 if TYPE_CHECKING:
     from predyn.tasks.walk.run import WalkPrediction
@@ -109,11 +111,17 @@ class LibraryGait:
         """Whether the entry's IPOPT multipliers belong to the task's NLP: :meth:`same_nlp`
         under the same measure, its terms and their weights by name and its per-DOF
         ``joint_weights`` (other weights make another optimum, whose multipliers these are
-        not; an entry that does not record its joint weights counts as unweighted)."""
+        not; an entry that does not record its joint weights counts as unweighted), and its
+        foot separation rows (another kind makes other rows of the same name)."""
         weights = self.solution.summary.get("joint_weights") or {}
+        # (an entry that does not record its separation was built with the lateral rows,
+        # 5 cm, from the start: the schema's defaults then)
+        separation = (self.solution.summary.get("foot_separation")
+                      or ContactConfig().separation_record())
         return (self.same_nlp(pred)
                 and self.solution.summary.get("measure") == pred.problem.measure.name
-                and weights == pred.config.joint_weights())
+                and weights == pred.config.joint_weights()
+                and separation == pred.config.contact.separation_record())
 
 
 def entries(library: Path = LIBRARY) -> list[LibraryGait]:
@@ -165,5 +173,7 @@ def library_multipliers(gait: LibraryGait) -> dict[str, np.ndarray] | None:
     with np.load(path) as data:
         if not {"lam_x", "lam_g"} <= set(data.files):
             return None
-        return {"lam_x": np.asarray(data["lam_x"], float),
-                "lam_g": np.asarray(data["lam_g"], float)}
+        blocks = ([(str(a), int(n)) for a, n in zip(data[BLOCK_NAMES], data[BLOCK_ROWS],
+                                                    strict=True)]
+                  if {BLOCK_NAMES, BLOCK_ROWS} <= set(data.files) else None)
+        return with_layout(data["lam_x"], data["lam_g"], blocks)

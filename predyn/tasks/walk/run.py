@@ -20,6 +20,7 @@ Gait figures: ``predyn.tasks.walk.summary``.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import hashlib
 import re
 import sys
@@ -43,13 +44,13 @@ from predyn.skeleton.passive import (
     riener_edrich_legs,
 )
 from predyn.skeleton.subject import generated_model
-from predyn.solution import Solution
+from predyn.solution import Solution, with_earlier
 from predyn.solution.cycle import CYCLE_DIR, full_cycle
 from predyn.solution.solution import PASSIVE_EXTRA
 from predyn.solve import IpoptSolver
 from predyn.solve.ipopt import check_ipopt_options
 from predyn.studies.point import Predicted, with_scales_of
-from predyn.study import Study
+from predyn.study import RelaxedFirst, Study
 from predyn.task import (
     BoundaryCondition,
     Bounds,
@@ -358,6 +359,11 @@ def build(cfg: WalkConfig, out: Path | None = None,
                               expand=False if cfg.transcription.block_hessian else None,
                               options={**WALK_IPOPT_OPTIONS, **cfg.solver.ipopt}),
                   restarts=cfg.solver.restarts, log=log)
+    if cfg.contact.foot_separation_last and contact.separates():
+        study.relaxed_first = RelaxedFirst(
+            dataclasses.replace(problem, forces=[contact.without_separation() if f is contact
+                                                 else f for f in forces]),
+            "without the foot separation")
     pred = WalkPrediction(cfg, skeleton, problem, study, contact, symmetry, mirror, speed,
                           step_length, step_time, body_weight, passive,
                           point_kinds={p.frame: k for p, k in zip(points, kinds, strict=True)},
@@ -635,28 +641,37 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
     ``plots``: draw the gait figures into ``out`` (not for the coarse mesh of a refinement,
     whose figures nobody asked for: 2 s of the sagittal walk's 5). ``release_arms``: False
     ends a walk whose arms are held first (:func:`solve_arms_held_first`) at its held solve
-    (a refinement's coarse mesh, when :data:`ARMS_RELEASED_ON_FINE_MESH`).
+    (a refinement's coarse mesh, when :data:`ARMS_RELEASED_ON_FINE_MESH`). A config with
+    ``transcription.first_nodes`` starts from a matching library entry on its own mesh, and
+    refines from the coarse mesh (:func:`refine`) only without one.
     """
     t0 = time.perf_counter()
     first_nodes = cfg.transcription.first_nodes  # (below nodes: the schema checks it)
-    if first_nodes is not None:
-        coarse = on_mesh(cfg, first_nodes, max(cfg.solver.tolerance, COARSE_TOLERANCE))
-        return refine(cfg, run(coarse, Path(out) / COARSE_DIR, log=log, cold=cold,
-                               plots=False, release_arms=not ARMS_RELEASED_ON_FINE_MESH),
-                      out, log, t0, cold, plots)
-    pred = build(cfg, out, log=log)
-    pred.study.name = f"{pred.skeleton.nv}-DOF model"  # names the stage in the progress
-    guess = kinematic_guess(pred)
     start = cfg.solver.initial_guess
+    pred = None
     if start == "library":
+        pred = build(on_mesh(cfg, cfg.transcription.nodes) if first_nodes is not None else cfg,
+                     out, log=log)
+        pred.study.name = f"{pred.skeleton.nv}-DOF model"  # names the stage in the progress
         # (a stair matches only a stair entry: see predyn.tasks.walk.library)
         gait = None if cold or (pred.is_stride and pred.mirror is None) else (
             gait_library.nearest(pred))
         if gait is not None:
+            # on the config's own mesh, without a coarse one: the entry is a solved gait
             step = solve_from_library(pred, gait, out, log)
             step, _ = postprocess(pred, step, out, t0, plots)
             return step
         start = "sagittal"
+    if first_nodes is not None:
+        coarse = on_mesh(separation_deferred(cfg), first_nodes,
+                         max(cfg.solver.tolerance, COARSE_TOLERANCE))
+        return refine(cfg, run(coarse, Path(out) / COARSE_DIR, log=log, cold=True,
+                               plots=False, release_arms=not ARMS_RELEASED_ON_FINE_MESH),
+                      out, log, t0, cold, plots)
+    if pred is None:
+        pred = build(cfg, out, log=log)
+        pred.study.name = f"{pred.skeleton.nv}-DOF model"
+    guess = kinematic_guess(pred)
     if start == "sagittal":
         stage = build(sagittal_stage_config(cfg, pred, log), Path(out) / "stage", log=log)
         stage.study.name = "sagittal stage"
@@ -685,21 +700,6 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
                  else pred)
     step, _ = postprocess(solved_in, step, out, t0, plots)
     return step
-
-
-def with_earlier(solution: Solution, earlier: Solution, stage: str) -> Solution:
-    """``solution`` with ``earlier``, the solve it was started from, on record as ``stage``
-    (``summary["earlier_solves"]``, in the order they ran: ``earlier``'s own first), so that
-    a run's report counts every solve's iterations, not the last one's alone."""
-    if not earlier.converged:
-        stage = f"{stage} (not converged)"
-    record = {"stage": stage, "status": earlier.status, "iterations": int(earlier.iterations),
-              "solve_time_s": float(earlier.solve_time_s),
-              "objective": float(earlier.objective)}
-    solution.summary["earlier_solves"] = (list(earlier.summary.get("earlier_solves", []))
-                                          + [record]
-                                          + list(solution.summary.get("earlier_solves", [])))
-    return solution
 
 
 def solve_from_library(pred: WalkPrediction, gait: gait_library.LibraryGait,
@@ -786,6 +786,25 @@ def with_transcription(cfg: WalkConfig, **keys: object) -> WalkConfig:
     """The config with these ``transcription`` keys changed (a copy keeps the file its
     paths are relative to)."""
     return cfg.model_copy(update={"transcription": cfg.transcription.model_copy(update=keys)})
+
+
+def separation_deferred(cfg: WalkConfig) -> WalkConfig:
+    """The config of a stage before a walk's last NLP: without the foot separation when
+    the config imposes it last (``contact.foot_separation_last``), else the config.
+
+    Such a walk's last NLP solves without the rows first (:class:`~predyn.study.
+    RelaxedFirst`); its earlier stages (the arms held, the coarse mesh of a refinement) are
+    starts and leave them out altogether. Measured on ``configs/walk.yaml`` with
+    ``foot_separation: distance`` at 24 intervals from 12, cold (docs/walking.md, Mesh
+    study): with the rows last in the held stage too, the held NLP's relaxed optimum (the
+    feet a fraction of a mm inside 5 cm) was no start for its rows: 32 + 39 iterations
+    there, 127.6 s in all, against 79.5 s for the walk without the rows; the fine NLP took
+    0 iterations after its relaxed solve both times.
+    """
+    if not cfg.contact.foot_separation_last:
+        return cfg
+    return cfg.model_copy(update={"contact": cfg.contact.model_copy(
+        update={"foot_separation_last": False, "min_foot_distance": 0.0})})
 
 
 def on_mesh(cfg: WalkConfig, nodes: int, tolerance: float | None = None) -> WalkConfig:
@@ -896,7 +915,8 @@ def arms_held_prediction(pred: WalkPrediction, out: Path | None,
                          log: TextIO | None) -> WalkPrediction:
     """``pred``'s walk with the arms held (:func:`arms_held_config`; both arms of a stride),
     its solve titled so in the progress."""
-    held = build(arms_held_config(pred.config, both_sides=pred.is_stride), out, log=log)
+    held = build(arms_held_config(separation_deferred(pred.config), both_sides=pred.is_stride),
+                 out, log=log)
     held.study.name = f"{pred.study.name or 'walk'}, the arms held"
     return held
 

@@ -84,6 +84,19 @@ class ContactConfig(Strict):
     #: far apart in double support); ``distance``: the points' distance in space, so feet
     #: apart fore-aft need no lateral gap (docs/walking.md, Mesh study)
     foot_separation: Literal["lateral", "distance"] = "lateral"
+    #: impose the separation last: every NLP of the walk is solved first without its rows,
+    #: then with them, warm from that solution and its multipliers (``predyn.study.
+    #: RelaxedFirst``); where the feet stay apart anyway the second solve keeps that walk
+    #: (docs/walking.md, Mesh study: IPOPT's path with the rows from the start ends in a
+    #: wider-stepping, costlier optimum)
+    foot_separation_last: Flag = False
+
+    def separation_record(self) -> dict[str, object]:
+        """The separation rows as a walk's summary records them (the library compares
+        them before it hands an entry's multipliers to a task): kind, least distance (m;
+        0: none), whether imposed last."""
+        return {"kind": self.foot_separation, "min_distance_m": float(self.min_foot_distance),
+                "last": bool(self.foot_separation_last)}
 
 
 class PassiveConfig(Strict):

@@ -26,6 +26,7 @@ if TYPE_CHECKING:
 FINE = 10
 
 
+
 def _convex_hull(pts: np.ndarray) -> np.ndarray:
     """Vertices of the convex hull of distinct 2-D points, counter-clockwise (Andrew's
     monotone chain); fewer than 3 when they are collinear."""
@@ -185,6 +186,8 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: 
         # the measure's per-DOF weights, which its name does not carry (the library compares
         # both before it hands an entry's multipliers to a task)
         "joint_weights": pred.config.joint_weights(),
+        # the feet's separation rows, which the measure does not name either
+        "foot_separation": pred.config.contact.separation_record(),
         "wall_time_s": wall_time,
         "dof": sk.nv,
         "nodes": pred.study.transcription.nodes,
