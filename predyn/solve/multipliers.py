@@ -3,9 +3,10 @@
 A warm start without multipliers can leave the KKT point it starts at: IPOPT starts the
 duals at their defaults (z = 1, y from a least-squares estimate) and its first steps move
 the primal point far from a solution of a nearby NLP (docs/walking.md, Mesh study: the
-55-DOF walk at 48 intervals, 0.16673 s, left for 0.17151 s from its own motion without its
-multipliers). So a start carries them even into an NLP whose constraints differ by whole
-blocks (a continuation that adds a constraint set, e.g. the feet's separation):
+55-DOF walk at 48 intervals, 0.16673 s, started from its own motion without multipliers in
+its NLP with negligible separation rows added, left for 0.17151 s). So a start carries
+them even into an NLP whose constraints differ by whole blocks (a continuation that adds
+a constraint set, e.g. the feet's separation):
 
     y_B[b] = y_A[a]  for each block b of B that is block a of A (same name, same rows,
                      in the same order),

@@ -26,7 +26,6 @@ if TYPE_CHECKING:
 FINE = 10
 
 
-
 def _convex_hull(pts: np.ndarray) -> np.ndarray:
     """Vertices of the convex hull of distinct 2-D points, counter-clockwise (Andrew's
     monotone chain); fewer than 3 when they are collinear."""
