@@ -484,16 +484,20 @@ def effort_split(first: Path, second: Path) -> dict[str, object]:
 
 
 def walk_of(folder: Path) -> walk.WalkPrediction:
-    """The walk a ``predyn predict`` folder was predicted from, built again (no solve)."""
+    """The walk a ``predyn predict`` folder (or a ``walk_studies.py`` row's) was predicted
+    from, built again (no solve)."""
     from predyn.config import load_config
 
     run = json.loads((folder / "summary.json").read_text()).get("run") or {}
     # (folders of earlier versions record the config only as given, relative to where the
     # command ran)
     config = run.get("config_resolved") or run.get("config")
+    if not config and (folder / "config.yaml").is_file():
+        config = folder / "config.yaml"  # (a walk_studies.py row's folder)
     if not config:
         raise SystemExit(f"{folder / 'summary.json'}: run.config: expected the config the "
-                         "walk was predicted from (a `predyn predict` folder)")
+                         "walk was predicted from (a `predyn predict` or a walk_studies.py "
+                         "folder)")
     return walk.build(load_config(Path(config)), None, log=None)
 
 

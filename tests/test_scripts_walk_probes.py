@@ -242,3 +242,17 @@ def test_feet_between_nodes_reads_a_folder_alone(tmp_path: Path) -> None:
     k = step.dof_names.index(rows["accelerations"]["dof"])
     assert rows["accelerations"]["largest_rad_s2"] == pytest.approx(np.abs(step.a).max())
     assert np.abs(step.a[k]).max() == pytest.approx(np.abs(step.a).max())
+
+
+def test_a_walk_studies_row_is_a_folder_the_probes_read(tmp_path: Path) -> None:
+    """walk_studies.py writes the config each row was solved from into the row's folder
+    (its model path absolute), so the probes build that walk again from the folder alone."""
+    studies = load_script("walk_studies")
+    data = sagittal_walk_data(8, solver=SMALL_WALK_SOLVER)
+    data["model"] = "../models/sagittal.urdf"  # as the shipped config names it
+    config = Path(__file__).resolve().parents[1] / "configs" / "walk_sagittal.yaml"
+    row = studies.predict(config, data, tmp_path / "row")
+    assert row["converged"]
+    pred = _walk_probes().walk_of(tmp_path / "row")
+    assert pred.study.transcription.nodes == 8
+    assert Path(str(pred.config.model)).is_absolute()
