@@ -15,10 +15,11 @@ contact:
   schedule: {foot_flat: 0.08, heel_off: 0.31, toe_off: 0.60}
   clearance: 0.015
   # Legs cannot pass through each other: every left-foot point at least 5 cm from every
-  # right-foot point in space, imposed last (each NLP solved without the rows first, then
-  # with them from that solution and its multipliers). Imposed sideways (`lateral`) the rows
-  # floor the step width at ~0.13 m and the finer meshes widen it to 0.19-0.30 m; from the
-  # start, IPOPT's path ends in a wider-stepping, costlier walk (docs/walking.md, Mesh study).
+  # right-foot point in space, imposed last (each NLP solved without the rows first; where
+  # they do not hold there, then with them from that solution and its multipliers). Imposed
+  # sideways (`lateral`) the rows floor the step width at ~0.13 m and the finer meshes widen
+  # it to 0.19-0.30 m; from the start, IPOPT's path ends in a wider-stepping, costlier walk
+  # (docs/walking.md, Mesh study).
   min_foot_distance: 0.05   # m
   foot_separation: distance
   foot_separation_last: true

@@ -11,6 +11,7 @@ import copy
 import dataclasses
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TextIO
@@ -39,11 +40,15 @@ class RelaxedFirst:
     For a non-convex constraint set (two feet kept apart) the path decides which optimum a
     solve ends in: where the relaxed optimum meets the rows, it is a KKT point of the full
     problem (the rows inactive, their multipliers zero) and the second solve stays there.
-    ``stage`` names the first solve in the progress and in ``summary["earlier_solves"]``.
+    ``holds(solution)``, when given, tells whether the left-out constraints hold at the
+    relaxed solution; then that solution is the problem's (the same KKT point) and the
+    second solve is skipped (``summary["relaxed_rows_hold"]`` names the stage). ``stage``
+    names the first solve in the progress and in ``summary["earlier_solves"]``.
     """
 
     problem: Problem
     stage: str
+    holds: Callable[[Solution], bool] | None = None
 
 
 @dataclass
@@ -167,6 +172,12 @@ class Study:
                 print(f"[{stage}] did not converge; solving the problem from the start",
                       file=self.log)
             return with_earlier(self._solve_once(self.problem, start, label), first, stage)
+        if relaxed.holds is not None and relaxed.holds(first):
+            if self.log is not None and self.solver.progress_every:
+                print(f"[{stage}] the constraints it leaves out hold at its optimum: the "
+                      "problem's solution (its rows inactive)", file=self.log)
+            first.summary["relaxed_rows_hold"] = stage
+            return first
         warm = dataclasses.replace(study, solver=dataclasses.replace(
             study.solver, options={**WARM_START_OPTIONS, **study.solver.options}))
         return with_earlier(warm._solve_once(self.problem,

@@ -189,3 +189,13 @@ def test_relaxed_first_solves_without_a_constraint_set_then_with_it(pendulum, tr
             assert staged.objective == pytest.approx(free.objective, rel=1e-6)
         else:
             assert staged.objective > free.objective * 1.01
+        # told when the left-out row holds, the study keeps the relaxed solution itself
+        def holds(sol, target=target):  # noqa: ANN001, ANN202
+            q = sol.resampled_guess(1.0)(np.array([0.5]))["q"][0, 0]
+            return abs(q - target[0]) <= 1e-6
+        told = Study(full, HermiteSimpson(30), IpoptSolver(), log=None,
+                     relaxed_first=RelaxedFirst(relaxed, "relaxed", holds=holds)).solve()
+        assert told.converged
+        assert told.objective == pytest.approx(direct.objective, rel=1e-6)
+        assert ("relaxed_rows_hold" in told.summary) is kept
+        assert ("earlier_solves" in told.summary) is not kept

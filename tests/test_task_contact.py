@@ -206,6 +206,8 @@ def test_foot_distance_rows_of_the_distance_kind_are_squared_distances() -> None
     squared = np.array([np.sum((xyz[:, i] - xyz[:, k]) ** 2) for i in left for k in right])
     assert np.allclose(g[:squared.size] * 0.05**2, squared)
     assert nlp.lbg[rows][0] == pytest.approx(1.0)
+    margin = contact.separation_margin(np.zeros((sk.nq, 9)))
+    assert margin == pytest.approx(np.sqrt(squared.min()) - 0.05)
     with pytest.raises(ValueError, match="expected 'lateral' or 'distance'"):
         Separation("left", "right", 0.05, kind="sideways")
 
@@ -246,3 +248,8 @@ def test_foot_distance_rows_keep_the_feet_apart() -> None:
         gaps = np.array([y[i] - y[k] for i in left for k in right])
         assert np.allclose(g[:gaps.size] * 0.05, gaps)  # rows scaled by POSITION_SCALE
         assert nlp.lbg[rows][0] == pytest.approx(0.05 / 0.05)
+        # the rows' least margin, as the rows state it (the last point left out)
+        q = np.zeros((sk.nq, 9))
+        g_all = np.asarray(ca.Function("g", [nlp.x], [nlp.g])(nlp.x0)).ravel()[rows]
+        assert contact.separation_margin(q) == pytest.approx(g_all.min() * 0.05 - 0.05)
+        assert relaxed.separation_margin(q) == np.inf

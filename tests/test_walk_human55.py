@@ -393,9 +393,10 @@ def test_shipped_config_converges(tmp_path: Path) -> None:
     # from the entry on the config's own mesh at once: no coarse mesh first
     assert s["nodes"] == cfg.transcription.nodes > cfg.transcription.first_nodes
     assert not (tmp_path / "out" / walk.COARSE_DIR).exists()
-    # the separation imposed last: a relaxed solve, then the walk's own, both at the entry
-    assert [e["stage"] for e in s["earlier_solves"]] == ["without the foot separation"]
-    assert step.iterations <= 1 and s["earlier_solves"][0]["iterations"] <= 1
+    # the separation imposed last: the solve without it stays at the entry, and its rows
+    # hold there, so that walk is the problem's (no second solve)
+    assert s["relaxed_rows_hold"] == "without the foot separation"
+    assert "earlier_solves" not in s and step.iterations <= 1
     # the gait features the physiology brought (docs/walking.md, Results): what is reached,
     # so that a regression shows; the targets not yet reached are not asserted
     from predyn.validation import compare_folder

@@ -70,3 +70,7 @@ def test_the_report_counts_the_iterations_of_every_solve_of_a_run() -> None:
         "sagittal stage", "the arms held (not converged)"]
     assert ("216 iterations in 3 solves (sagittal stage 34, the arms held (not converged) "
             "146, the last 36), 21.6 s solve,") in report(last)
+    # a last solve whose left-out rows held (RelaxedFirst.holds) says so
+    last.summary["relaxed_rows_hold"] = "without the foot separation"
+    assert ("the last 36), 21.6 s solve (the last solved without the foot separation: the "
+            "rows it leaves out hold there),") in report(last)

@@ -444,6 +444,22 @@ class PointContact(ForceElement):
         return bool(left and right
                     and all(self.lateral_free[i] for i in left + right))
 
+    def separation_margin(self, q: np.ndarray) -> float:
+        """The least margin (m) of the separation rows at the M columns of ``q`` (the
+        collocation points): min over the rows' pairs of y_a - y_b - d (``lateral``) or
+        |p_a - p_b| - d (``distance``); +inf when the element imposes none. >= 0: every row
+        holds."""
+        if not self.separates():
+            return float("inf")
+        sep = self.separation
+        left, right = self.group_indices(sep.left), self.group_indices(sep.right)
+        x = self.positions_at(np.asarray(q, float))  # (3, M, P)
+        if self.end_map() is not None:  # (the last point's rows repeat the first's)
+            x = x[:, :-1]
+        a, b = x[:, :, left][:, :, :, None], x[:, :, right][:, :, None, :]
+        gap = (a[1] - b[1]) if sep.kind == "lateral" else np.linalg.norm(a - b, axis=0)
+        return float(np.min(gap) - sep.distance)
+
     def without_separation(self) -> PointContact:
         """This element without its separation rows (the same unknowns and other rows)."""
         relaxed = copy.copy(self)

@@ -360,10 +360,12 @@ def build(cfg: WalkConfig, out: Path | None = None,
                               options={**WALK_IPOPT_OPTIONS, **cfg.solver.ipopt}),
                   restarts=cfg.solver.restarts, log=log)
     if cfg.contact.foot_separation_last and contact.separates():
+        # (its rows hold at the relaxed optimum: that walk is the problem's, no second solve)
         study.relaxed_first = RelaxedFirst(
             dataclasses.replace(problem, forces=[contact.without_separation() if f is contact
                                                  else f for f in forces]),
-            "without the foot separation")
+            "without the foot separation",
+            holds=lambda sol: contact.separation_margin(sol.q) >= 0.0)
     pred = WalkPrediction(cfg, skeleton, problem, study, contact, symmetry, mirror, speed,
                           step_length, step_time, body_weight, passive,
                           point_kinds={p.frame: k for p, k in zip(points, kinds, strict=True)},
@@ -1037,6 +1039,9 @@ def report(solution: Solution) -> str:
         stages = ", ".join(f"{e['stage']} {e['iterations']}" for e in earlier)
         iterations = (f"{total} iterations in {len(earlier) + 1} solves ({stages}, the last "
                       f"{solution.iterations}), {solve:.1f} s solve")
+    if s.get("relaxed_rows_hold"):
+        iterations += (f" (the last solved {s['relaxed_rows_hold']}: the rows it leaves out "
+                       "hold there)")
     return (("converged" if solution.converged else "NOT converged") + f" ({solution.status}); "
             f"{iterations}, "
             f"{s.get('wall_time_s', float('nan')):.1f} s wall; {s.get('dof')} DOF, "

@@ -84,11 +84,12 @@ class ContactConfig(Strict):
     #: far apart in double support); ``distance``: the points' distance in space, so feet
     #: apart fore-aft need no lateral gap (docs/walking.md, Mesh study)
     foot_separation: Literal["lateral", "distance"] = "lateral"
-    #: impose the separation last: every NLP of the walk is solved first without its rows,
-    #: then with them, warm from that solution and its multipliers (``predyn.study.
-    #: RelaxedFirst``); where the feet stay apart anyway the second solve keeps that walk
-    #: (docs/walking.md, Mesh study: IPOPT's path with the rows from the start ends in a
-    #: wider-stepping, costlier optimum)
+    #: impose the separation last: the walk's NLP is solved first without its rows, then
+    #: with them, warm from that solution and its multipliers (``predyn.study.
+    #: RelaxedFirst``); where the feet stay apart anyway that walk is the solution (the rows
+    #: hold there: no second solve; earlier stages leave the rows out; docs/walking.md,
+    #: Mesh study: IPOPT's path with the rows from the start ends in a wider-stepping,
+    #: costlier optimum)
     foot_separation_last: Flag = False
 
     def separation_record(self) -> dict[str, object]:
