@@ -175,16 +175,23 @@ def test_auto_above_its_limit_uses_only_the_libraries_the_cache_has(tmp_path,
                                                                     monkeypatch) -> None:
     """Too large to compile on the way ("auto" above AUTO_COMPILE_MAX_INSTRUCTIONS): SX until
     one run with "always" has filled the cache, the libraries from then on (in a new process
-    too), and no compilation announced for them."""
+    too), and no compilation announced for them; the SX case tells once how to compile them."""
     from predyn.built_once import BuiltOnce
 
     monkeypatch.setenv("PREDYN_CACHE_DIR", str(tmp_path))
     monkeypatch.setattr(point_blocks, "AUTO_COMPILE_MAX_INSTRUCTIONS", 0)
+    monkeypatch.setattr(point_blocks, "_HINT_TOLD", [])
     x, f, g = _nlp()
     told: list[str] = []
     assert not point_blocks.uses_compiled(*point_blocks.derivative_functions(
         x, f, g, compiled="auto", report=told.append))
-    assert not told and not list(tmp_path.glob("*.so"))
+    assert not list(tmp_path.glob("*.so"))
+    # nothing compiled, and one line, once per process, on how to compile them once
+    [hint] = told
+    assert "not compiled on this machine" in hint and "predyn model compile" in hint
+    told.clear()
+    point_blocks.derivative_functions(x, f, g, compiled="auto", report=told.append)
+    assert not told
     assert point_blocks.uses_compiled(*point_blocks.derivative_functions(
         x, f, g, compiled="always", report=told.append))
     assert len(told) == 4  # compiled now

@@ -214,6 +214,8 @@ class _Compiled:
 _LOADED: BuiltOnce[_Compiled] = BuiltOnce(32)
 #: why compilations failed, as told (a machine without gcc: one line, not one per function)
 _FAILURES_TOLD: set[str] = set()
+#: whether the hint to compile a model's per-point derivatives once was told (once per process)
+_HINT_TOLD: list[bool] = []
 
 
 #: sha256 of each base function's serialization, by its address (the pair holds the base)
@@ -278,6 +280,12 @@ def _per_point_function(kind: str, pp: _PerPoint, compiled: bool | None,
     if compiled and not c.built:  # only looked up in the cache before: compile it now
         c = _compile(kind, pp, report)
         _LOADED.put(key, c)
+    if not c.built and report is not None and not _HINT_TOLD:
+        # too large to compile on the way, and not in the cache: the user can fill it once
+        _HINT_TOLD.append(True)
+        report(f"[compile] {pp.function.name()} and the other per-point derivatives of this "
+               "model are not compiled on this machine and run in CasADi's SX machine, 3-5x "
+               "slower: `predyn model compile CONFIG` compiles them once")
     return c.function if c.function is not None else pp.function
 
 
