@@ -158,12 +158,10 @@ class Study:
         relaxed = self.relaxed_first
         if relaxed is None:
             return self._solve_once(self.problem, start, label, multipliers)
-        study = self
-        if self.transcription.scale_guess is None:
-            # both NLPs scaled from the start: the first's multipliers are then the second's
-            transcription = copy.copy(self.transcription)
-            transcription.scale_guess = start
-            study = dataclasses.replace(self, transcription=transcription)
+        # both NLPs scaled from one guess (the start's, unless set): the first's multipliers
+        # are then the second's
+        study = self if self.transcription.scale_guess is not None else with_scales_of(self,
+                                                                                       start)
         stage = relaxed.stage
         first = study._solve_once(relaxed.problem, start,
                                   " · ".join(p for p in (label, stage) if p), multipliers)
@@ -328,3 +326,18 @@ def _better(a: Solution, b: Solution) -> bool:
     if a.converged != b.converged:
         return a.converged
     return a.objective < b.objective
+
+
+def with_scales_of(study: Study, guess: GuessProvider) -> Study:
+    """``study`` whose NLP takes its scales from ``guess`` (the cold solve's start).
+
+    A walk's objective weights come from its kinematic pattern whatever the scales
+    (``HermiteSimpson.weight_guess``), so for a walk this sets only the conditioning; a
+    transcription without ``weight_guess`` weighs its objective by these scales too, and a
+    warm start with scales from its own start would then solve another NLP than the cold
+    solve of the same config (measured on the sagittal walk, before the walk had its own
+    weights: objective 0.325 instead of 0.0817 at the same p).
+    """
+    transcription = copy.copy(study.transcription)
+    transcription.scale_guess = guess
+    return dataclasses.replace(study, transcription=transcription)

@@ -180,7 +180,7 @@ def test_auto_above_its_limit_uses_only_the_libraries_the_cache_has(tmp_path,
 
     monkeypatch.setenv("PREDYN_CACHE_DIR", str(tmp_path))
     monkeypatch.setattr(point_blocks, "AUTO_COMPILE_MAX_INSTRUCTIONS", 0)
-    monkeypatch.setattr(point_blocks, "_HINT_TOLD", [])
+    monkeypatch.setattr(point_blocks, "_FAILURES_TOLD", set())
     x, f, g = _nlp()
     told: list[str] = []
     assert not point_blocks.uses_compiled(*point_blocks.derivative_functions(

@@ -8,8 +8,6 @@ warm_start=True)``. Sweeps and the identification of a performance measure are m
 
 from __future__ import annotations
 
-import copy
-import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TextIO
@@ -18,8 +16,6 @@ from pydantic import BaseModel
 
 from predyn.simulation import ReferenceMotion
 from predyn.solution import Solution
-from predyn.study import Study
-from predyn.task.guess import GuessProvider
 from predyn.tasks import point_of
 
 
@@ -50,18 +46,3 @@ def predict(cfg: BaseModel, out: Path | None = None, start: Solution | None = No
     from predyn.config.loader import config_path
 
     return point_of(cfg.task, str(config_path(cfg)))(cfg, out, start, log)
-
-
-def with_scales_of(study: Study, guess: GuessProvider) -> Study:
-    """``study`` whose NLP takes its scales from ``guess`` (the cold solve's start).
-
-    A walk's objective weights come from its kinematic pattern whatever the scales
-    (``HermiteSimpson.weight_guess``), so for a walk this sets only the conditioning; a
-    transcription without ``weight_guess`` weighs its objective by these scales too, and a
-    warm start with scales from its own start would then solve another NLP than the cold
-    solve of the same config (measured on the sagittal walk, before the walk had its own
-    weights: objective 0.325 instead of 0.0817 at the same p).
-    """
-    transcription = copy.copy(study.transcription)
-    transcription.scale_guess = guess
-    return dataclasses.replace(study, transcription=transcription)

@@ -212,10 +212,11 @@ class _Compiled:
 
 #: the compiled per-point derivatives loaded in this process, by (kind, base's address)
 _LOADED: BuiltOnce[_Compiled] = BuiltOnce(32)
-#: why compilations failed, as told (a machine without gcc: one line, not one per function)
+#: why per-point derivatives were not compiled, as told (a machine without gcc, a cache
+#: without a model's libraries: one line, not one per function)
 _FAILURES_TOLD: set[str] = set()
-#: whether the hint to compile a model's per-point derivatives once was told (once per process)
-_HINT_TOLD: list[bool] = []
+#: :data:`_FAILURES_TOLD`'s reason for libraries too large to compile on the way, not cached
+_NOT_CACHED = "not in the cache"
 
 
 #: sha256 of each base function's serialization, by its address (the pair holds the base)
@@ -280,9 +281,9 @@ def _per_point_function(kind: str, pp: _PerPoint, compiled: bool | None,
     if compiled and not c.built:  # only looked up in the cache before: compile it now
         c = _compile(kind, pp, report)
         _LOADED.put(key, c)
-    if not c.built and report is not None and not _HINT_TOLD:
+    if not c.built and report is not None and _NOT_CACHED not in _FAILURES_TOLD:
         # too large to compile on the way, and not in the cache: the user can fill it once
-        _HINT_TOLD.append(True)
+        _FAILURES_TOLD.add(_NOT_CACHED)
         report(f"[compile] {pp.function.name()} and the other per-point derivatives of this "
                "model are not compiled on this machine and run in CasADi's SX machine, 3-5x "
                "slower: `predyn model compile CONFIG` compiles them once")

@@ -9,7 +9,8 @@ from pathlib import Path
 from typing import TextIO
 
 from predyn.solution import Solution
-from predyn.studies.point import Predicted, with_scales_of
+from predyn.studies.point import Predicted
+from predyn.study import with_scales_of
 from predyn.task.guess import interpolated_guess
 from predyn.tasks.trajectory.build import Prediction, build
 from predyn.tasks.trajectory.schema import TrajectoryConfig
@@ -32,7 +33,7 @@ def run(cfg: TrajectoryConfig, out: Path, log: TextIO | None = sys.stdout,
 def predict(cfg: TrajectoryConfig, out: Path | None = None, start: Solution | None = None,
             log: TextIO | None = None) -> Predicted:
     """``run`` as a point of a sweep: with ``start``, the NLP keeps the scales of the cold
-    solve's start (see ``predyn.studies.point.with_scales_of``); ``out`` None writes nothing."""
+    solve's start (see ``predyn.study.with_scales_of``); ``out`` None writes nothing."""
     t0 = time.perf_counter()
     prediction = build(cfg, log=log)
     if start is not None:

@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from predyn.solution import Solution
-from predyn.solve.multipliers import BLOCK_NAMES, BLOCK_ROWS, with_layout
+from predyn.solve.multipliers import BLOCK_NAMES, BLOCK_ROWS
 from predyn.task.contact import same_ground
 from predyn.tasks.walk.schema import ContactConfig
 
@@ -173,7 +173,6 @@ def library_multipliers(gait: LibraryGait) -> dict[str, np.ndarray] | None:
     with np.load(path) as data:
         if not {"lam_x", "lam_g"} <= set(data.files):
             return None
-        blocks = ([(str(a), int(n)) for a, n in zip(data[BLOCK_NAMES], data[BLOCK_ROWS],
-                                                    strict=True)]
-                  if {BLOCK_NAMES, BLOCK_ROWS} <= set(data.files) else None)
-        return with_layout(data["lam_x"], data["lam_g"], blocks)
+        # (the set as saved: with its NLP's block layout, when it has one)
+        return {k: np.asarray(data[k], float if k.startswith("lam_") else None)
+                for k in ("lam_x", "lam_g", BLOCK_NAMES, BLOCK_ROWS) if k in data.files}

@@ -49,8 +49,8 @@ from predyn.solution.cycle import CYCLE_DIR, full_cycle
 from predyn.solution.solution import PASSIVE_EXTRA
 from predyn.solve import IpoptSolver
 from predyn.solve.ipopt import check_ipopt_options
-from predyn.studies.point import Predicted, with_scales_of
-from predyn.study import RelaxedFirst, Study
+from predyn.studies.point import Predicted
+from predyn.study import RelaxedFirst, Study, with_scales_of
 from predyn.task import (
     BoundaryCondition,
     Bounds,
@@ -651,10 +651,10 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
     first_nodes = cfg.transcription.first_nodes  # (below nodes: the schema checks it)
     start = cfg.solver.initial_guess
     pred = None
-    if start == "library":
-        pred = build(on_mesh(cfg, cfg.transcription.nodes) if first_nodes is not None else cfg,
-                     out, log=log)
+    if start == "library" or first_nodes is None:  # (a refinement builds its meshes' own)
+        pred = build(cfg, out, log=log)  # (on the config's mesh: build reads no first_nodes)
         pred.study.name = f"{pred.skeleton.nv}-DOF model"  # names the stage in the progress
+    if start == "library":
         # (a stair matches only a stair entry: see predyn.tasks.walk.library)
         gait = None if cold or (pred.is_stride and pred.mirror is None) else (
             gait_library.nearest(pred))
@@ -670,9 +670,6 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
         return refine(cfg, run(coarse, Path(out) / COARSE_DIR, log=log, cold=True,
                                plots=False, release_arms=not ARMS_RELEASED_ON_FINE_MESH),
                       out, log, t0, cold, plots)
-    if pred is None:
-        pred = build(cfg, out, log=log)
-        pred.study.name = f"{pred.skeleton.nv}-DOF model"
     guess = kinematic_guess(pred)
     if start == "sagittal":
         stage = build(sagittal_stage_config(cfg, pred, log), Path(out) / "stage", log=log)
@@ -757,8 +754,8 @@ def compile_derivatives(cfg: WalkConfig, log: TextIO | None = None) -> tuple[lis
     from predyn.transcription import point_blocks
 
     before = set(default_cache_dir().glob("*.so")) if default_cache_dir().is_dir() else set()
-    pred = build(with_transcription(cfg, compile_derivatives="always", first_nodes=None),
-                 None, log=log)
+    pred = build(with_section(cfg, "transcription", compile_derivatives="always"), None,
+                 log=log)
     nlp = pred.study.transcription.transcribe(pred.problem,
                                               ground_start(pred, kinematic_guess(pred)))
     in_use = point_blocks.uses_compiled(nlp.info.get("jac_g"), nlp.info.get("hess_lag"))
@@ -784,10 +781,10 @@ ARMS_RELEASED_ON_FINE_MESH = True
 COARSE_TOLERANCE = 1e-4
 
 
-def with_transcription(cfg: WalkConfig, **keys: object) -> WalkConfig:
-    """The config with these ``transcription`` keys changed (a copy keeps the file its
-    paths are relative to)."""
-    return cfg.model_copy(update={"transcription": cfg.transcription.model_copy(update=keys)})
+def with_section(cfg: WalkConfig, section: str, **keys: object) -> WalkConfig:
+    """The config with these keys of its ``section`` (``transcription``, ``contact``, ...)
+    changed (a copy keeps the file its paths are relative to)."""
+    return cfg.model_copy(update={section: getattr(cfg, section).model_copy(update=keys)})
 
 
 def separation_deferred(cfg: WalkConfig) -> WalkConfig:
@@ -801,22 +798,19 @@ def separation_deferred(cfg: WalkConfig) -> WalkConfig:
     study): with the rows last in the held stage too, the held NLP's relaxed optimum (the
     feet a fraction of a mm inside 5 cm) was no start for its rows: 32 + 39 iterations
     there, 127.6 s in all, against 79.5 s for the walk without the rows; the fine NLP took
-    0 iterations after its relaxed solve both times.
+    0 iterations after its relaxed solve both times (the first form of this function's
+    change; no option brings it back).
     """
     if not cfg.contact.foot_separation_last:
         return cfg
-    return cfg.model_copy(update={"contact": cfg.contact.model_copy(
-        update={"foot_separation_last": False, "min_foot_distance": 0.0})})
+    return with_section(cfg, "contact", foot_separation_last=False, min_foot_distance=0.0)
 
 
 def on_mesh(cfg: WalkConfig, nodes: int, tolerance: float | None = None) -> WalkConfig:
     """The config on ``nodes`` intervals, without mesh refinement (``tolerance``: IPOPT's,
     instead of the config's)."""
-    coarse = with_transcription(cfg, nodes=nodes, first_nodes=None)
-    if tolerance is None:
-        return coarse
-    return coarse.model_copy(update={"solver": cfg.solver.model_copy(
-        update={"tolerance": tolerance})})
+    coarse = with_section(cfg, "transcription", nodes=nodes, first_nodes=None)
+    return coarse if tolerance is None else with_section(coarse, "solver", tolerance=tolerance)
 
 
 def refine(cfg: WalkConfig, coarse: Solution, out: Path, log: TextIO | None,
@@ -1077,7 +1071,7 @@ def predict(cfg: WalkConfig, out: Path | None = None, start: Solution | None = N
             log: TextIO | None = None) -> Predicted:
     """:func:`predyn.studies.point.predict` of a walk or stride config (its point predictor
     in ``TASKS``): as ``predyn predict`` runs it, or warm-started from ``start`` with the
-    NLP's scales from the cold guess (:func:`~predyn.studies.point.with_scales_of`)."""
+    NLP's scales from the cold guess (:func:`~predyn.study.with_scales_of`)."""
     t0 = time.perf_counter()
     if start is None and cfg.solver.initial_guess != "pattern" and out is not None:
         # the config's own start (sagittal stage, or the gait library) as predict runs it
