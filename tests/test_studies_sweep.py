@@ -38,6 +38,8 @@ def test_three_point_sweep_table_continuation_and_resume(tmp_path, capsys):
     assert float(rows[1]["objective"]) == pytest.approx(0.002605, rel=1e-3)  # docs/pendulum.md
     # two chains on two workers: point 0 and 2 start cold, point 1 from point 0
     assert [r["warm_start"] for r in rows] == ["False", "True", "False"]
+    # and point 1 from point 0's multipliers too (carried with its solution to the worker)
+    assert [r["multipliers_warm_start"] for r in rows] == ["False", "True", "False"]
     # each row is its own folder's motion: recomputed from the saved torques (Simpson's rule
     # of tau^2, the measure's quadrature), not copied from the summary the row was made from
     solved = {}

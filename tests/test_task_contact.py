@@ -208,8 +208,36 @@ def test_foot_distance_rows_of_the_distance_kind_are_squared_distances() -> None
     assert nlp.lbg[rows][0] == pytest.approx(1.0)
     margin = contact.separation_margin(np.zeros((sk.nq, 9)))
     assert margin == pytest.approx(np.sqrt(squared.min()) - 0.05)
-    with pytest.raises(ValueError, match="expected 'lateral' or 'distance'"):
+    with pytest.raises(ValueError, match="expected one of"):
         Separation("left", "right", 0.05, kind="sideways")
+
+
+def test_foot_distance_rows_of_the_horizontal_kind_leave_the_height_out() -> None:
+    """Separation(kind="horizontal"): the squared distance in the ground's plane, so a foot
+    lifted over the other is no farther from it; margin as the rows state it."""
+    from predyn.task import Horizon, Problem, TorqueSquare
+    from predyn.transcription import HermiteSimpson
+
+    sk = _skeleton("human55")
+    pts = [p for p in POINTS if sk.model.existFrame(p.frame)]
+    contact = PointContact(sk, pts, _step_schedule(points=pts), end="mirror",
+                           separation=Separation("left", "right", 0.05, kind="horizontal"))
+    q = np.zeros((sk.nq, 9))
+    for name, angle in (("left_knee_flexion", 1.2), ("left_hip_flexion", 0.6)):
+        q[sk.model.idx_qs[sk.model.getJointId(name)]] = angle
+    problem = Problem(sk, Horizon.fixed(0.5), TorqueSquare(), forces=[contact])
+    nlp = HermiteSimpson(4).transcribe(problem, lambda t: {
+        "q": q[:, :t.size]} | {k: np.zeros((sk.nv, t.size)) for k in ("v", "a", "tau")})
+    rows = nlp.constraint_groups["foot_distance"]
+    g = np.asarray(ca.Function("g", [nlp.x], [nlp.g])(nlp.x0)).ravel()[rows]
+    xyz = contact.positions_at(q[:, :1])[:, 0]
+    left = [i for i, p in enumerate(pts) if p.group == "left"]
+    right = [i for i, p in enumerate(pts) if p.group == "right"]
+    d = np.array([xyz[:, i] - xyz[:, k] for i in left for k in right])
+    assert np.ptp(d[:, 2]) > 0.05  # the left foot is lifted: height would count
+    assert np.allclose(g[:len(d)] * 0.05**2, np.sum(d[:, :2] ** 2, axis=1))
+    assert contact.separation_margin(q) == pytest.approx(
+        np.sqrt(np.sum(d[:, :2] ** 2, axis=1).min()) - 0.05)
 
 
 def test_foot_distance_rows_keep_the_feet_apart() -> None:

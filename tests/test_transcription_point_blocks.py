@@ -238,3 +238,18 @@ def test_gauss_newton_term_drops_only_its_curvature_through_the_calls() -> None:
     _, hess = point_blocks.derivative_functions(x, total, g, gauss_newton=plain)
     assert np.allclose(ca.densify(hess(x0, np.zeros(0), 1.0, lam_g)).full(), exact,
                        rtol=0, atol=1e-10 * np.max(np.abs(exact)))
+
+
+def test_regularization_adds_epsilon_to_the_diagonal_only() -> None:
+    """``regularization`` epsilon: the Hessian plus epsilon I (a Levenberg-Marquardt term of
+    the step's model), the Jacobian unchanged; a negative epsilon is an error."""
+    x, f, g = _nlp()
+    x0, lam = _point(x.shape[0]), _point(g.shape[0], seed=2)
+    jac0, hess0 = point_blocks.derivative_functions(x, f, g)
+    jac1, hess1 = point_blocks.derivative_functions(x, f, g, regularization=1e-3)
+    H0 = ca.densify(hess0(x0, np.zeros(0), 0.7, lam)).full()
+    H1 = ca.densify(hess1(x0, np.zeros(0), 0.7, lam)).full()
+    assert np.allclose(H1 - H0, 1e-3 * np.eye(x.shape[0]), rtol=0, atol=1e-12)
+    assert np.array_equal(jac1(x0, np.zeros(0))[1].full(), jac0(x0, np.zeros(0))[1].full())
+    with pytest.raises(ValueError, match="regularization"):
+        point_blocks.derivative_functions(x, f, g, regularization=-1.0)

@@ -350,7 +350,8 @@ def test_mesh_refinement_solves_the_fine_mesh_s_own_nlp(tmp_path: Path) -> None:
 def test_a_warm_solve_is_scaled_from_the_pattern_or_from_its_start(monkeypatch) -> None:
     """``solve_warm_from``: the NLP scaled from the kinematic pattern by default, from the
     start itself with ``scales_from_start`` (a refinement's fine mesh); the ground placed
-    under the start either way (the last ``ground_start``), which the solve begins from."""
+    under the start either way (the last ``ground_start``), which the solve begins from,
+    with the start's multipliers (``Study.solve`` keeps them where they fit)."""
     from types import SimpleNamespace
 
     placed: list[object] = []
@@ -360,7 +361,8 @@ def test_a_warm_solve_is_scaled_from_the_pattern_or_from_its_start(monkeypatch) 
                         lambda pred, guess: placed.append(guess) or ("on ground", guess))
     monkeypatch.setattr(walk, "with_scales_of",
                         lambda study, guess: SimpleNamespace(scaled_from=guess, solve=lambda g,
-                                                             **kw: solved.append(g) or "step"))
+                                                             **kw: solved.append((g, kw))
+                                                             or "step"))
     monkeypatch.setattr(walk, "postprocess", lambda pred, step, out, t0, plots: (step, None))
 
     built: list[SimpleNamespace] = []
@@ -372,14 +374,16 @@ def test_a_warm_solve_is_scaled_from_the_pattern_or_from_its_start(monkeypatch) 
 
     monkeypatch.setattr(walk, "build", build)
     cfg = SimpleNamespace(transcription=SimpleNamespace(nodes=16))
-    start = SimpleNamespace(resampled_guess=lambda t: ("coarse", t))
+    start = SimpleNamespace(resampled_guess=lambda t: ("coarse", t), multipliers="lam")
     for from_start, scales in ((False, ("on ground", "pattern")),
                                (True, ("on ground", ("coarse", 0.5)))):
         placed.clear()
         assert walk.solve_warm_from(cfg, start, None, None, 0.0,
                                     scales_from_start=from_start) == ("step", None)
         assert built[-1].study.scaled_from == scales
-        assert placed[-1] == ("coarse", 0.5) and solved[-1] == ("on ground", ("coarse", 0.5))
+        assert placed[-1] == ("coarse", 0.5)
+        assert solved[-1][0] == ("on ground", ("coarse", 0.5))
+        assert solved[-1][1]["multipliers"] == "lam" and solved[-1][1]["warm_start"]
 
 
 def test_the_walk_s_objective_does_not_follow_the_start(result) -> None:

@@ -447,6 +447,11 @@ class HermiteSimpson(Transcription):
             inverse dynamics: its Hessian is its Gauss-Newton model (the curvature through
             the dynamics left out; exact smoothing made IPOPT perturb its Hessian in almost
             every iteration of the sagittal walk: docs/walking.md, Speed).
+        hessian_regularization: epsilon >= 0 of a Levenberg-Marquardt term epsilon I added to
+            the block Hessian (with ``block_hessian``; 0, the default: the exact Hessian). It
+            changes IPOPT's steps, not the KKT points; on the 55-DOF walk it saved inertia
+            corrections in one solve and cost iterations in the others (docs/walking.md,
+            Speed).
     """
 
     def __init__(self, nodes: int = 40, scaling: bool = True, midpoint_controls: str = "free",
@@ -456,7 +461,8 @@ class HermiteSimpson(Transcription):
                  scale_guess: GuessProvider | None = None,
                  weight_guess: GuessProvider | None = None,
                  compile_derivatives: str = "never", log: TextIO | None = None,
-                 compressed: bool = False, eliminate_torques: bool = False):
+                 compressed: bool = False, eliminate_torques: bool = False,
+                 hessian_regularization: float = 0.0):
         if nodes < 1:
             raise ValueError("nodes must be >= 1")
         if midpoint_controls not in ("free", "linear"):
@@ -483,6 +489,10 @@ class HermiteSimpson(Transcription):
         self.weight_guess = weight_guess
         self.compressed = bool(compressed)
         self.eliminate_torques = bool(eliminate_torques)
+        if not (np.isfinite(hessian_regularization) and hessian_regularization >= 0):
+            raise ValueError(f"hessian_regularization must be >= 0, got "
+                             f"{hessian_regularization}")
+        self.hessian_regularization = float(hessian_regularization)
 
     def mesh(self, problem: Problem) -> tuple[np.ndarray, np.ndarray]:
         """Point times t_j = c_j + d_j T of the 2N+1 collocation points.
@@ -635,7 +645,7 @@ class HermiteSimpson(Transcription):
             x, f, g, jacobian=self.block_jacobian, hessian=self.block_hessian,
             compiled=self.compile_derivatives,
             report=None if log is None else lambda line: print(line, file=log, flush=True),
-            gauss_newton=gn)
+            gauss_newton=gn, regularization=self.hessian_regularization)
         expandable = not any(problem.dynamics.is_a(kind) for kind in ("External",))
         return NLP(x=x, f=f, g=g, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, x0=x0,
                    constraint_groups=groups, unpack=unpack, expandable=expandable,

@@ -408,6 +408,7 @@ def derivative_functions(x: ca.MX, f: ca.MX, g: ca.MX, jacobian: bool = True,
                          hessian: bool = True, compiled: CompilePolicy = "never",
                          report: Callable[[str], None] | None = None,
                          gauss_newton: ca.MX | None = None,
+                         regularization: float = 0.0,
                          ) -> tuple[ca.Function | None, ca.Function | None]:
     """(``jac_g``, ``hess_lag``) of the NLP (x, f, g) assembled from per-point blocks
     (module docstring), as IPOPT takes them: ``jac_g(x, p) -> (g, jac_g_x)`` and
@@ -420,7 +421,11 @@ def derivative_functions(x: ca.MX, f: ca.MX, g: ca.MX, jacobian: bool = True,
     compilation (not of a library found in the cache). ``gauss_newton``: a term of f whose
     curvature through the mapped calls the Hessian leaves out (its gradient is taken out
     of the calls' weights mu_c, its curvature in y kept): for a sum of squares of the
-    calls' outputs, the Gauss-Newton model of it, exact where it does not depend on them."""
+    calls' outputs, the Gauss-Newton model of it, exact where it does not depend on them.
+    ``regularization``: epsilon >= 0 of a Levenberg-Marquardt term epsilon I added to the
+    Hessian (the step's model only: the gradient and so the KKT points are unchanged)."""
+    if regularization < 0 or not np.isfinite(regularization):
+        raise ValueError(f"regularization must be a finite number >= 0, got {regularization}")
     exprs = [f, g] if gauss_newton is None else [f, g, gauss_newton]
     lifted = _lift(x, exprs) if (jacobian or hessian) else None
     if lifted is None:
@@ -476,6 +481,8 @@ def derivative_functions(x: ca.MX, f: ca.MX, g: ca.MX, jacobian: bool = True,
         B = ca.diagcat(*[_hessian_blocks(call, vals, mu[sl], use_c, report)
                          for call, vals, sl in zip(lifted.calls, per_call, y_of, strict=True)])
         H = ca.mtimes(Z.T, ca.mtimes(Hzz, Z)) + ca.mtimes(U.T, ca.mtimes(B, U))
+        if regularization > 0:
+            H = H + regularization * ca.MX(ca.DM.eye(nx))
         hess = ca.Function("hess_lag", [xs, ca.MX.sym("p", 0), lam_f, lam_g], [ca.triu(H)],
                            ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
     return jac, hess

@@ -122,21 +122,28 @@ class ContactPoint:
     group: str
 
 
+#: the kinds of :class:`Separation`
+SEPARATION_KINDS = ("lateral", "distance", "horizontal")
+
+
 @dataclass(frozen=True)
 class Separation:
     """Groups ``left`` and ``right`` kept apart at every collocation point, by ``distance``
     (m) between every point of one and every point of the other: to the +y side
-    (``kind="lateral"``), or in space (``"distance"``: the points' Euclidean distance, so
-    feet far apart fore-aft, as in double support, need no lateral gap)."""
+    (``kind="lateral"``), in space (``"distance"``: the points' Euclidean distance, so
+    feet far apart fore-aft, as in double support, need no lateral gap), or in the ground's
+    plane (``"horizontal"``: their distance with the height along the ground's normal left
+    out, so a lifted foot cannot pass over the other either; PredSim's segment-distance
+    constraints are of this kind, D'Hondt et al. 2024)."""
 
     left: str
     right: str
     distance: float
-    kind: Literal["lateral", "distance"] = "lateral"
+    kind: Literal["lateral", "distance", "horizontal"] = "lateral"
 
     def __post_init__(self) -> None:
-        if self.kind not in ("lateral", "distance"):
-            raise ValueError(f"Separation kind: expected 'lateral' or 'distance', got "
+        if self.kind not in SEPARATION_KINDS:
+            raise ValueError(f"Separation kind: expected one of {SEPARATION_KINDS}, got "
                              f"{self.kind!r}")
 
 
@@ -446,9 +453,9 @@ class PointContact(ForceElement):
 
     def separation_margin(self, q: np.ndarray) -> float:
         """The least margin (m) of the separation rows at the M columns of ``q`` (the
-        collocation points): min over the rows' pairs of y_a - y_b - d (``lateral``) or
-        |p_a - p_b| - d (``distance``); +inf when the element imposes none. >= 0: every row
-        holds."""
+        collocation points): min over the rows' pairs of y_a - y_b - d (``lateral``),
+        |p_a - p_b| - d (``distance``; ``horizontal``: in the ground's plane); +inf when the
+        element imposes none. >= 0: every row holds."""
         if not self.separates():
             return float("inf")
         sep = self.separation
@@ -457,7 +464,12 @@ class PointContact(ForceElement):
         if self.end_map() is not None:  # (the last point's rows repeat the first's)
             x = x[:, :-1]
         a, b = x[:, :, left][:, :, :, None], x[:, :, right][:, :, None, :]
-        gap = (a[1] - b[1]) if sep.kind == "lateral" else np.linalg.norm(a - b, axis=0)
+        if sep.kind == "lateral":
+            gap = a[1] - b[1]
+        elif sep.kind == "horizontal":  # (in the ground's frame, its normal left out)
+            gap = np.linalg.norm(np.einsum("ji,j...->i...", self.R, a - b)[:2], axis=0)
+        else:
+            gap = np.linalg.norm(a - b, axis=0)
         return float(np.min(gap) - sep.distance)
 
     def without_separation(self) -> PointContact:
@@ -467,8 +479,9 @@ class PointContact(ForceElement):
         return relaxed
 
     def _impose_separation(self, traj: SymbolicTrajectory, x: ca.MX, M: int, P: int) -> None:
-        """y_a - y_b >= d (``lateral``) or |p_a - p_b|^2 >= d^2 (``distance``) for every
-        pair of points a, b of the separated groups.
+        """y_a - y_b >= d (``lateral``), |p_a - p_b|^2 >= d^2 (``distance``) or that in
+        the ground's plane (``horizontal``) for every pair of points a, b of the separated
+        groups.
 
         At the last point under a cyclic end the rows repeat the first point's (the image of
         a pair is a pair), so they are left out.
@@ -484,7 +497,11 @@ class PointContact(ForceElement):
             traj.add_constraint("foot_distance", ca.vertcat(*rows) / POSITION_SCALE,
                                 lower=sep.distance / POSITION_SCALE, upper=np.inf)
             return
-        rows = [ca.sumsqr(x[:, a] - x[:, b]) for a, b in pairs]
+        if sep.kind == "horizontal":  # (in the ground's frame, its normal left out)
+            tangent = ca.DM(self.R[:, :2].T)
+            rows = [ca.sumsqr(ca.mtimes(tangent, x[:, a] - x[:, b])) for a, b in pairs]
+        else:
+            rows = [ca.sumsqr(x[:, a] - x[:, b]) for a, b in pairs]
         traj.add_constraint("foot_distance", ca.vertcat(*rows) / POSITION_SCALE**2,
                             lower=(sep.distance / POSITION_SCALE) ** 2, upper=np.inf)
 

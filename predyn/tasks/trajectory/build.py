@@ -53,7 +53,9 @@ class Prediction:
         guess = None
         if start is not None:
             guess = start.resampled_guess(self.study.problem.horizon.guess)
-        solution = self.study.solve(guess, keep_failed=keep_failed, warm_start=start is not None)
+        # (with the start's multipliers when they fit: a sweep's neighbour's NLP)
+        solution = self.study.solve(guess, keep_failed=keep_failed, warm_start=start is not None,
+                                    multipliers=None if start is None else start.multipliers)
         if self.reference is not None:
             err = errors_against(solution, self.reference)
             solution.summary.update(eps=err.eps, angle_error=err.angle,

@@ -351,6 +351,8 @@ def build(cfg: WalkConfig, out: Path | None = None,
                                           compressed=cfg.transcription.compressed,
                                           eliminate_torques=(
                                               cfg.transcription.eliminate_torques),
+                                          hessian_regularization=(
+                                              cfg.transcription.hessian_regularization),
                                           log=log),
                   IpoptSolver(tolerance=s.tolerance, max_iterations=s.max_iterations,
                               hessian=s.hessian, progress_every=s.progress_every if log else 0,
@@ -859,7 +861,10 @@ def solve_warm_from(cfg: WalkConfig, start: Solution, out: Path | None, log: Tex
     # (placed last: a stair's ground is the one placed under this start)
     begin = ground_start(pred, start.resampled_guess(pred.horizon_time))
     pred.study = with_scales_of(pred.study, begin if pattern is None else pattern)
-    step = pred.study.solve(begin, warm_start=True, keep_failed=out)
+    # (the start's multipliers, when it has them and they fit this NLP: a sweep's
+    # neighbour of the same mesh; docs/walking.md, Speed)
+    step = pred.study.solve(begin, warm_start=True, keep_failed=out,
+                            multipliers=start.multipliers)
     if label is not None:
         step.summary["start"] = label
     if earlier is not None:

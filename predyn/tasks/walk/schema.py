@@ -82,8 +82,9 @@ class ContactConfig(Strict):
     #: ``lateral``: every left-foot point that far to the left of every right-foot point, at
     #: every collocation point (a floor on the step width too: the feet's inner edges that
     #: far apart in double support); ``distance``: the points' distance in space, so feet
-    #: apart fore-aft need no lateral gap (docs/walking.md, Mesh study)
-    foot_separation: Literal["lateral", "distance"] = "lateral"
+    #: apart fore-aft need no lateral gap (docs/walking.md, Mesh study); ``horizontal``:
+    #: their distance in the ground's plane, so a lifted foot cannot pass over the other
+    foot_separation: Literal["lateral", "distance", "horizontal"] = "lateral"
     #: impose the separation last: the walk's NLP is solved first without its rows, then
     #: with them, warm from that solution and its multipliers (``predyn.study.
     #: RelaxedFirst``); where the feet stay apart anyway that walk is the solution (the rows
@@ -206,6 +207,9 @@ class WalkTranscriptionConfig(TranscriptionConfigBase):
     #: unactuated rows of the equations of motion stay constraints, the torque limits are
     #: not imposed (HermiteSimpson's eliminate_torques; docs/walking.md, Speed)
     eliminate_torques: Flag = False
+    #: epsilon of a Levenberg-Marquardt term epsilon I in the block Hessian IPOPT is given
+    #: (HermiteSimpson's hessian_regularization; 0: the exact Hessian)
+    hessian_regularization: Annotated[Real, Field(ge=0.0, le=1.0)] = 0.0
 
     @model_validator(mode="after")
     def _torques_of_their_own(self) -> WalkTranscriptionConfig:
