@@ -105,10 +105,8 @@ class Study:
         are ignored (``summary["multipliers_warm_start"]`` says which).
         """
         if warm_start:
-            warm = dataclasses.replace(
-                self.solver, options={**WARM_START_OPTIONS, **self.solver.options})
-            return dataclasses.replace(self, solver=warm)._solve(guess, keep_failed,
-                                                                  raise_on_failure, multipliers)
+            return self._warm_started()._solve(guess, keep_failed, raise_on_failure,
+                                               multipliers)
         return self._solve(guess, keep_failed, raise_on_failure, None)
 
     def _solve(self, guess: GuessProvider | None, keep_failed: str | Path | None,
@@ -152,6 +150,12 @@ class Study:
                                     path=where)
         return best
 
+    def _warm_started(self) -> Study:
+        """This study with IPOPT's warm-start options (:data:`WARM_START_OPTIONS`, under the
+        solver's own)."""
+        return dataclasses.replace(self, solver=dataclasses.replace(
+            self.solver, options={**WARM_START_OPTIONS, **self.solver.options}))
+
     def _solve_staged(self, start: GuessProvider, label: str,
                       multipliers: dict[str, np.ndarray] | None) -> Solution:
         """The problem from ``start``, through :attr:`relaxed_first` when there is one."""
@@ -176,9 +180,7 @@ class Study:
                       "problem's solution (its rows inactive)", file=self.log)
             first.summary["relaxed_rows_hold"] = stage
             return first
-        warm = dataclasses.replace(study, solver=dataclasses.replace(
-            study.solver, options={**WARM_START_OPTIONS, **study.solver.options}))
-        return with_earlier(warm._solve_once(self.problem,
+        return with_earlier(study._warm_started()._solve_once(self.problem,
                                              first.resampled_guess(first.final_time), label,
                                              first.multipliers), first, stage)
 

@@ -496,6 +496,21 @@ def test_eliminated_torques_with_linear_midpoints_is_a_config_error(tmp_path: Pa
     assert str(path) in str(err.value) and "transcription" in str(err.value)
 
 
+def test_a_hessian_regularization_without_the_block_hessian_is_an_error(tmp_path: Path) -> None:
+    """The term is added to the block Hessian: without it the key would do nothing."""
+    from predyn.transcription import HermiteSimpson
+
+    path = write_config(tmp_path, sagittal_walk_data(NODES, transcription={
+        "nodes": NODES, "block_hessian": False, "hessian_regularization": 1e-6}))
+    with pytest.raises(ConfigError, match="needs block_hessian: true") as err:
+        load_config(path)
+    assert str(path) in str(err.value) and "transcription" in str(err.value)
+    with pytest.raises(ValueError, match="needs block_hessian=True"):
+        HermiteSimpson(NODES, hessian_regularization=1e-6)
+    assert HermiteSimpson(NODES, block_hessian=True,
+                          hessian_regularization=1e-6).hessian_regularization == 1e-6
+
+
 @pytest.mark.parametrize("smoothing", [1.0, 0.0])
 def test_eliminated_torques_take_the_smoothing_s_gauss_newton_hessian(
         tmp_path: Path, smoothing: float) -> None:

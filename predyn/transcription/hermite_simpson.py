@@ -492,6 +492,9 @@ class HermiteSimpson(Transcription):
         if not (np.isfinite(hessian_regularization) and hessian_regularization >= 0):
             raise ValueError(f"hessian_regularization must be >= 0, got "
                              f"{hessian_regularization}")
+        if hessian_regularization > 0 and not block_hessian:
+            raise ValueError("hessian_regularization needs block_hessian=True (the term is "
+                             "added to the block Hessian; CasADi's own has none)")
         self.hessian_regularization = float(hessian_regularization)
 
     def mesh(self, problem: Problem) -> tuple[np.ndarray, np.ndarray]:

@@ -458,19 +458,13 @@ class PointContact(ForceElement):
         element imposes none. >= 0: every row holds."""
         if not self.separates():
             return float("inf")
-        sep = self.separation
-        left, right = self.group_indices(sep.left), self.group_indices(sep.right)
         x = self.positions_at(np.asarray(q, float))  # (3, M, P)
-        if self.end_map() is not None:  # (the last point's rows repeat the first's)
-            x = x[:, :-1]
-        a, b = x[:, :, left][:, :, :, None], x[:, :, right][:, :, None, :]
-        if sep.kind == "lateral":
-            gap = a[1] - b[1]
-        elif sep.kind == "horizontal":  # (in the ground's frame, its normal left out)
-            gap = np.linalg.norm(np.einsum("ji,j...->i...", self.R, a - b)[:2], axis=0)
-        else:
-            gap = np.linalg.norm(a - b, axis=0)
-        return float(np.min(gap) - sep.distance)
+        M, P = x.shape[1], x.shape[2]
+        a, b = self._separation_pairs(M, P)
+        flat = x.reshape(3, M * P)  # (column j P + i: point i at collocation point j)
+        values = np.asarray(self._separation_rows(ca.DM(flat[:, a] - flat[:, b])), float)
+        least, d = float(values.min()), self.separation.distance
+        return least - d if self.separation.kind == "lateral" else float(np.sqrt(least)) - d
 
     def without_separation(self) -> PointContact:
         """This element without its separation rows (the same unknowns and other rows)."""
@@ -481,29 +475,43 @@ class PointContact(ForceElement):
     def _impose_separation(self, traj: SymbolicTrajectory, x: ca.MX, M: int, P: int) -> None:
         """y_a - y_b >= d (``lateral``), |p_a - p_b|^2 >= d^2 (``distance``) or that in
         the ground's plane (``horizontal``) for every pair of points a, b of the separated
-        groups.
-
-        At the last point under a cyclic end the rows repeat the first point's (the image of
-        a pair is a pair), so they are left out.
-        """
+        groups (:meth:`_separation_pairs`, :meth:`_separation_rows`), scaled by
+        POSITION_SCALE (or its square)."""
         if not self.separates():
             return
+        a, b = self._separation_pairs(M, P)
+        rows = self._separation_rows(x[:, a] - x[:, b]).T
+        scale = POSITION_SCALE if self.separation.kind == "lateral" else POSITION_SCALE**2
+        traj.add_constraint("foot_distance", rows / scale,
+                            lower=self._separation_bound() / scale, upper=np.inf)
+
+    def _separation_pairs(self, M: int, P: int) -> tuple[list[int], list[int]]:
+        """The columns (j P + i: point i at collocation point j) of the two points of every
+        separation row, in the rows' order: each collocation point, each left point, each
+        right point. Under a cyclic end the last point's rows repeat the first's (the image
+        of a pair is a pair), so they are left out."""
         sep = self.separation
         left, right = self.group_indices(sep.left), self.group_indices(sep.right)
         last = M - 1 if self.end_map() is not None else M
         pairs = [(j * P + i, j * P + k) for j in range(last) for i in left for k in right]
-        if sep.kind == "lateral":
-            rows = [x[1, a] - x[1, b] for a, b in pairs]
-            traj.add_constraint("foot_distance", ca.vertcat(*rows) / POSITION_SCALE,
-                                lower=sep.distance / POSITION_SCALE, upper=np.inf)
-            return
-        if sep.kind == "horizontal":  # (in the ground's frame, its normal left out)
-            tangent = ca.DM(self.R[:, :2].T)
-            rows = [ca.sumsqr(ca.mtimes(tangent, x[:, a] - x[:, b])) for a, b in pairs]
-        else:
-            rows = [ca.sumsqr(x[:, a] - x[:, b]) for a, b in pairs]
-        traj.add_constraint("foot_distance", ca.vertcat(*rows) / POSITION_SCALE**2,
-                            lower=(sep.distance / POSITION_SCALE) ** 2, upper=np.inf)
+        return [p for p, _ in pairs], [p for _, p in pairs]
+
+    def _separation_rows(self, D: ca.MX | ca.DM) -> ca.MX | ca.DM:
+        """The rows' values (1, n) for the pairs' differences D = p_a - p_b (3, n): y_a - y_b
+        (m, ``lateral``) or the squared distance (m^2), in space (``distance``) or in the
+        ground's plane, its normal left out (``horizontal``). One statement of the rows for
+        the NLP (MX) and for :meth:`separation_margin` (numbers)."""
+        kind = self.separation.kind
+        if kind == "lateral":
+            return D[1, :]
+        if kind == "horizontal":
+            D = ca.mtimes(ca.DM(self.R[:, :2].T), D)
+        return ca.sum1(D * D)
+
+    def _separation_bound(self) -> float:
+        """The rows' lower bound: d (m, ``lateral``) or d^2 (m^2, the squared kinds)."""
+        d = self.separation.distance
+        return d if self.separation.kind == "lateral" else d * d
 
     def loaded_set_rows(self, on: tuple[int, ...], q: np.ndarray,
                         prefer: tuple[tuple[int, int], ...] = ()) -> list[tuple[int, int]]:

@@ -216,6 +216,9 @@ class WalkTranscriptionConfig(TranscriptionConfigBase):
         if self.eliminate_torques and self.midpoint_controls == "linear":
             raise ValueError("eliminate_torques needs midpoint_controls: free (an eliminated "
                              "torque's midpoint is the dynamics' value, not its nodes' mean)")
+        if self.hessian_regularization > 0 and not self.block_hessian:
+            raise ValueError("hessian_regularization needs block_hessian: true (the term is "
+                             "added to the block Hessian; CasADi's own has none)")
         return self
 
 
