@@ -134,6 +134,8 @@ sys.path.insert(0, str(ROOT))
 
 import yaml  # noqa: E402
 
+from predyn.config.loader import CONFIG_COPY, write_config_copy  # noqa: E402
+
 STARTS = ("cold", "library", "multipliers", "+mult", "-mult", "suite")
 #: ``--starts suite``: (label, speed in m/s or None for the config's, config keys) of each
 #: nearby task, started from the library with the entry's multipliers
@@ -157,9 +159,6 @@ def mesh_nodes(token: str, default: int) -> int:
 def write_config(base: Path, path: Path, **changes: object) -> Path:
     """``base`` with ``section.field`` entries replaced (model path made absolute), silent."""
     data = yaml.safe_load(base.read_text())
-    model = data.get("model")
-    if isinstance(model, str):
-        data["model"] = str((base.parent / model).resolve())
     for key, value in changes.items():
         section, _, name = key.partition(".")
         if name:
@@ -167,8 +166,7 @@ def write_config(base: Path, path: Path, **changes: object) -> Path:
         else:
             data[section] = value
     data.setdefault("solver", {})["progress_every"] = 0
-    path.write_text(yaml.safe_dump(data))
-    return path
+    return write_config_copy(data, base, path)
 
 
 # -- the child: one run -------------------------------------------------------------------
@@ -628,7 +626,7 @@ def run_spec(base: Path, data: dict, root: Path, nodes: int, start: str, speed: 
     if ipopt:
         changes["solver.ipopt"] = {**(data.get("solver") or {}).get("ipopt", {}), **ipopt}
     changes.update(sets)
-    path = write_config(base, folder / "config.yaml", **changes)
+    path = write_config(base, folder / CONFIG_COPY, **changes)
     return {"config": str(path), "start": start, "out": str(folder / "out"),
             "logdir": str(folder), "log": not args.no_log, "probe": args.probe}
 

@@ -55,9 +55,11 @@ import shutil
 import sys
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from pydantic import BaseModel
 
 from predyn.config.loader import config_from_data, read_yaml
 from predyn.solution import Solution, copy_solution
@@ -90,28 +92,37 @@ PELVIS_HELD = {"pelvis_rotation": [-10.0, 10.0]}
 HELD = {"arms-down": ARMS_DOWN, "arms-hanging": ARMS_HANGING, "pelvis-held": PELVIS_HELD}
 
 
-#: ``--max-iterations``: IPOPT's iteration limit of every solve (None: the configs' own)
-MAX_ITERATIONS: int | None = None
+@dataclass(frozen=True)
+class ConfigFile:
+    """An entry's config file as this build solves it: with the build's iteration limit
+    (``--max-iterations``; None: the config's own) in every solve."""
+
+    path: Path
+    max_iterations: int | None = None
+
+    def data(self) -> dict:
+        """The file's mapping, with the build's iteration limit."""
+        data = read_yaml(self.path)
+        if self.max_iterations is not None:
+            data["solver"] = {**(data.get("solver") or {}),
+                              "max_iterations": self.max_iterations}
+        return data
+
+    def config(self, data: dict | None = None) -> BaseModel:
+        """The config of ``data`` (default: :meth:`data`), paths relative to the file."""
+        return config_from_data(self.data() if data is None else data, self.path)
 
 
-def config_data(config: Path) -> dict:
-    """The config file's mapping, with this build's iteration limit (``--max-iterations``)."""
-    data = read_yaml(config)
-    if MAX_ITERATIONS is not None:
-        data["solver"] = {**(data.get("solver") or {}), "max_iterations": MAX_ITERATIONS}
-    return data
-
-
-def warm(config: Path, start: Solution, out: Path, joint_ranges: dict | None = None,
+def warm(config: ConfigFile, start: Solution, out: Path, joint_ranges: dict | None = None,
          ground: dict | None = None, first_step: bool = False):
     """The config (with other joint ranges or ground if given) solved warm from ``start``
     (stretched to the step time; ``first_step``: its first step as it is, a stride's)."""
-    data = config_data(config)
+    data = config.data()
     if joint_ranges is not None:
         data["joint_ranges"] = joint_ranges
     if ground is not None:
         data["ground"] = ground
-    cfg = config_from_data(data, config)
+    cfg = config.config(data)
     pred = walk.build(cfg, out, log=sys.stdout)
     guess = start.sample if first_step else start.resampled_guess(pred.step_time)
     # a start on the config's very ground keeps it (a stair placed again under the start's
@@ -124,18 +135,18 @@ def warm(config: Path, start: Solution, out: Path, joint_ranges: dict | None = N
     return step
 
 
-def level_first(config: Path, out: Path):
+def level_first(config: ConfigFile, out: Path):
     """The stair of ``config`` climbed from the library's level gait (see the docstring)."""
-    rise = float(read_yaml(config)["ground"]["rise"])
+    rise = float(config.data()["ground"]["rise"])
     level = next(g for g in entries(LIBRARY) if g.ground.get("kind", "flat") == "flat")
     step = level.solution
     for stage, ground in (("level", {"kind": "flat"}),
                           ("low", {"kind": "stairs", "rise": STAIR_FIRST_RISE}),
                           ("stair", {"kind": "stairs", "rise": rise})):
-        data = config_data(config)
+        data = config.data()
         data["ground"] = ground
         # scales from each stage's cold guess (walk.predict with a start)
-        step = walk.predict(config_from_data(data, config), out.parent / f"{out.name}_{stage}",
+        step = walk.predict(config.config(data), out.parent / f"{out.name}_{stage}",
                             start=step).solution
         print(f"[level-first] {stage}: {step.status}, {step.iterations} it, objective "
               f"{step.objective:.5f}", flush=True)
@@ -144,14 +155,14 @@ def level_first(config: Path, out: Path):
     return step, out.parent / f"{out.name}_stair"
 
 
-def via_stride(config: Path, start: Solution, out: Path):
+def via_stride(config: ConfigFile, start: Solution, out: Path):
     """The step of ``config`` from the stride solved from ``start`` (see the docstring)."""
-    data = config_data(config)
+    data = config.data()
     data["task"] = "stride"
     transcription = dict(data.get("transcription") or {})
     transcription["nodes"] = 2 * int(transcription.get("nodes", 12))
     data["transcription"] = transcription
-    pred = walk.build(config_from_data(data, config), None, log=sys.stdout)
+    pred = walk.build(config.config(data), None, log=sys.stdout)
     guess = walk.stride_guess(pred, start, pred.step_length)
     stride = pred.study.solve(walk.ground_start(pred, guess), warm_start=True)
     print(f"[via-stride] stride: {stride.status}, {stride.iterations} it, objective "
@@ -163,7 +174,7 @@ def via_stride(config: Path, start: Solution, out: Path):
 POLISH_RISE = 1e-4
 
 
-def polish(name: str, config: Path, dest: Path) -> dict[str, object]:
+def polish(name: str, config: ConfigFile, dest: Path) -> dict[str, object]:
     """Re-solve the entry warm from itself and store that solve and its multipliers.
 
     A polish that ends at a higher optimum (a warm start without multipliers can drift: a
@@ -224,12 +235,11 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.max_iterations is not None and args.max_iterations < 1:
         ap.error(f"--max-iterations: expected a whole number >= 1, got {args.max_iterations}")
-    global MAX_ITERATIONS
-    MAX_ITERATIONS = args.max_iterations
     if args.starts and not set(args.starts.split(",")) <= set(STARTS):
         ap.error(f"--starts: expected names from {list(STARTS)}, got {args.starts!r}")
     rows = []
-    for name, (config, starts) in GAITS.items():
+    for name, (path, starts) in GAITS.items():
+        config = ConfigFile(path, args.max_iterations)
         if args.only and name != args.only:
             continue
         dest = LIBRARY / name
@@ -259,7 +269,7 @@ def main(argv: list[str] | None = None) -> int:
                 t0 = time.perf_counter()
                 out = Path(tmp) / start
                 if start == "cold":
-                    record(start, walk.run(config_from_data(config_data(config), config), out,
+                    record(start, walk.run(config.config(), out,
                                            log=sys.stdout, cold=True),
                            out, t0)
                 elif start == "library" and (dest / "solution.npz").is_file():

@@ -487,13 +487,14 @@ def walk_of(folder: Path) -> walk.WalkPrediction:
     """The walk a ``predyn predict`` folder (or a ``walk_studies.py`` row's) was predicted
     from, built again (no solve)."""
     from predyn.config import load_config
+    from predyn.config.loader import CONFIG_COPY
 
     run = json.loads((folder / "summary.json").read_text()).get("run") or {}
     # (folders of earlier versions record the config only as given, relative to where the
     # command ran)
     config = run.get("config_resolved") or run.get("config")
-    if not config and (folder / "config.yaml").is_file():
-        config = folder / "config.yaml"  # (a walk_studies.py row's folder)
+    if not config and (folder / CONFIG_COPY).is_file():
+        config = folder / CONFIG_COPY  # (a walk_studies.py row's folder)
     if not config:
         raise SystemExit(f"{folder / 'summary.json'}: run.config: expected the config the "
                          "walk was predicted from (a `predyn predict` or a walk_studies.py "

@@ -24,7 +24,7 @@ import sys
 import time
 from pathlib import Path
 
-from predyn.config.loader import config_from_data, read_yaml
+from predyn.config.loader import CONFIG_COPY, config_from_data, read_yaml, write_config_copy
 from predyn.config.overrides import apply_overrides
 from predyn.tasks.walk import run as walk
 
@@ -74,30 +74,15 @@ def predict(config: Path, data: dict, out: Path,
     # the solver's progress on stderr (a 55-DOF row runs for minutes); the table on stdout
     sol = (walk.run(cfg, out, log=sys.stderr, cold=True) if start is None
            else walk.refine(cfg, Solution.load(start), out, sys.stderr, t0))
-    write_config(out, data, config)
+    # (``walk_probes.py`` builds the walk of a study's folder again from its config copy,
+    # as from a ``predyn predict`` folder's summary)
+    write_config_copy(data, config, out / CONFIG_COPY)
     row: dict[str, object] = {"converged": sol.converged, "iterations": sol.iterations,
                               "wall_s": round(time.perf_counter() - t0, 1),
                               "effort": sol.summary.get("effort"),
                               "nodes": sol.summary.get("nodes")}
     row.update(validation_figures(out))
     return row
-
-
-#: the config a row was solved from, in its folder (``walk_probes.py`` builds the walk of
-#: a study's folder again from it, as from a ``predyn predict`` folder's summary)
-ROW_CONFIG = "config.yaml"
-
-
-def write_config(out: Path, data: dict, config: Path) -> None:
-    """``data`` (paths relative to ``config``) as ``out/config.yaml``, its model path made
-    absolute so that the copy stands where it lies."""
-    import yaml
-
-    model = Path(str(data["model"]))
-    data = {**data, "model": str(model if model.is_absolute()
-                                 else (config.parent / model).resolve())}
-    out.mkdir(parents=True, exist_ok=True)
-    (out / ROW_CONFIG).write_text(yaml.safe_dump(data, sort_keys=False))
 
 
 def validation_figures(out: Path) -> dict[str, object]:

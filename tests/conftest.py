@@ -30,6 +30,9 @@ def load_script(name: str) -> ModuleType:
     try:
         spec = importlib.util.spec_from_file_location(name, SCRIPTS / f"{name}.py")
         module = importlib.util.module_from_spec(spec)
+        # (registered first, as importlib's recipe does: a dataclass resolves its
+        # annotations through the module it is defined in)
+        sys.modules[name] = module
         spec.loader.exec_module(module)
     finally:
         sys.path.remove(str(SCRIPTS))

@@ -408,3 +408,24 @@ def test_every_number_of_every_schema_is_strict_and_finite():
         for name, field in cls.model_fields.items():
             assert not _bare_numbers(field.annotation, tuple(field.metadata)), \
                 f"{cls.__name__}.{name}: use Real/Count/Flag of predyn.config.base"
+
+
+def test_a_config_copy_loads_from_elsewhere_as_its_source_does(tmp_path):
+    """write_config_copy: the model path made absolute, the rest as given, so the copy in
+    another folder loads to the same config."""
+    from predyn.config.loader import CONFIG_COPY, read_yaml, write_config_copy
+
+    source = CONFIGS / "walk_sagittal.yaml"
+    data = read_yaml(source)
+    assert not Path(data["model"]).is_absolute()
+    copy_path = write_config_copy(data, source, tmp_path / "run" / CONFIG_COPY)
+    copied = read_yaml(copy_path)
+    assert Path(copied["model"]).is_absolute()
+    assert Path(copied["model"]) == (source.parent / data["model"]).resolve()
+    assert {k: v for k, v in copied.items() if k != "model"} == {
+        k: v for k, v in data.items() if k != "model"}
+    dump = lambda path: {k: v for k, v in load_config(path).model_dump().items()  # noqa: E731
+                         if k != "model"}
+    assert dump(copy_path) == dump(source)
+    assert data["model"] == read_yaml(source)["model"]  # (the caller's mapping untouched)
+    assert [p.name for p in copy_path.parent.iterdir()] == [CONFIG_COPY]  # (no temporary)

@@ -11,13 +11,11 @@ from tests.conftest import load_script
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def test_max_iterations_sets_every_solve_s_limit_and_only_that(
-        monkeypatch: pytest.MonkeyPatch) -> None:
+def test_max_iterations_sets_every_solve_s_limit_and_only_that() -> None:
     build = load_script("build_gait_library")
     config = ROOT / "configs" / "walk.yaml"
-    plain = build.config_data(config)
-    monkeypatch.setattr(build, "MAX_ITERATIONS", 250)
-    limited = build.config_data(config)
+    plain = build.ConfigFile(config).data()
+    limited = build.ConfigFile(config, max_iterations=250).data()
     assert limited["solver"]["max_iterations"] == 250
     assert plain["solver"]["max_iterations"] == 3000  # the config's own
     # the rest of the solver section (and of the config) as the file has it

@@ -22,6 +22,7 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ValidationError
 
+from predyn.atomic import atomic_write_text
 from predyn.errors import ConfigError
 from predyn.tasks import TASKS, schema_of
 
@@ -258,6 +259,23 @@ def config_from_data(data: dict[str, Any], path: str | Path) -> BaseModel:
     except OSError:  # an unreachable cwd; the path as given still anchors relative paths
         cfg._source = Path(os.path.abspath(path))
     return cfg
+
+
+#: A config's copy in a result folder (written by :func:`write_config_copy`: scripts' run
+#: and study folders keep the config each was solved from beside it).
+CONFIG_COPY = "config.yaml"
+
+
+def write_config_copy(data: dict[str, Any], source: str | Path, path: str | Path) -> Path:
+    """Write the mapping of a task file read from ``source`` (e.g. after overrides) to
+    ``path`` as YAML, its ``model`` path made absolute so that the copy stands where it
+    lies (the model is a task file's only path). Written whole or not at all."""
+    model = data.get("model")
+    if isinstance(model, str) and not Path(model).is_absolute():
+        data = {**data, "model": str((Path(source).parent / model).resolve())}
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return atomic_write_text(path, yaml.safe_dump(data, sort_keys=False))
 
 
 def config_path(cfg: BaseModel) -> Path:

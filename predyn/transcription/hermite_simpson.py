@@ -60,29 +60,46 @@ def interpolate_quadratic(t: np.ndarray, point_times: np.ndarray, y: np.ndarray)
     return y0 * (1 - r) * (1 - 2 * r) + ym * 4 * r * (1 - r) + y1 * r * (2 * r - 1)
 
 
+def _hermite_terms(x: ca.MX | np.ndarray, xdot: ca.MX | np.ndarray,
+                   h: np.ndarray | ca.MX) -> tuple[ca.MX | np.ndarray, ca.MX | np.ndarray]:
+    """The Hermite condition's two terms, (x_k + x_{k+1}) / 2 and h_k / 8 (xdot_k -
+    xdot_{k+1}), from (n, N+1) node values; ``h``: the N interval lengths (s) as numbers, or
+    an (n, N) expression of them (a free horizon's)."""
+    numeric = isinstance(x, np.ndarray) and isinstance(xdot, np.ndarray)
+    if isinstance(h, np.ndarray):
+        h = h[None, :] if numeric else ca.repmat(ca.DM(h).T, x.shape[0], 1)
+    return (x[:, :-1] + x[:, 1:]) / 2, h / 8 * (xdot[:, :-1] - xdot[:, 1:])
+
+
 def hermite_midpoints(x: ca.MX | np.ndarray, xdot: ca.MX | np.ndarray,
-                      h: np.ndarray) -> ca.MX | np.ndarray:
+                      h: np.ndarray | ca.MX) -> ca.MX | np.ndarray:
     """x_{k+1/2} = (x_k + x_{k+1}) / 2 + h_k / 8 (xdot_k - xdot_{k+1}) from (n, N+1) node
     values: the Hermite condition, which compressed Hermite-Simpson makes the midpoint's
-    definition rather than a constraint."""
-    numeric = isinstance(x, np.ndarray) and isinstance(xdot, np.ndarray)
-    hn = h[None, :] if numeric else ca.repmat(ca.DM(h).T, x.shape[0], 1)
-    return (x[:, :-1] + x[:, 1:]) / 2 + hn / 8 * (xdot[:, :-1] - xdot[:, 1:])
+    definition rather than a constraint (:func:`hermite_defect`)."""
+    mean, slope = _hermite_terms(x, xdot, h)
+    return mean + slope
 
 
-def _with_midpoints(nodes: ca.MX, mids: ca.MX) -> ca.MX:
-    """The (n, 2N+1) matrix of node and midpoint columns, interleaved."""
+def hermite_defect(xm: ca.MX, x: ca.MX, xdot: ca.MX, h: ca.MX) -> ca.MX:
+    """x_{k+1/2} - (x_k + x_{k+1}) / 2 - h_k / 8 (xdot_k - xdot_{k+1}): the Hermite
+    condition as the full form's constraint on the (n, N) midpoint unknowns ``xm``."""
+    mean, slope = _hermite_terms(x, xdot, h)
+    return xm - mean - slope
+
+
+def interleave_midpoints(nodes: ca.MX | np.ndarray,
+                         mids: ca.MX | np.ndarray) -> ca.MX | np.ndarray:
+    """The (n, 2N+1) matrix of the (n, N+1) node and (n, N) midpoint columns, interleaved
+    (a point's column order: node k, midpoint k, node k+1)."""
+    if isinstance(nodes, np.ndarray) and isinstance(mids, np.ndarray):
+        out = np.empty((nodes.shape[0], 2 * mids.shape[1] + 1))
+        out[:, ::2], out[:, 1::2] = nodes, mids
+        return out
     N = mids.shape[1]
     cols = []
     for k in range(N):
         cols += [nodes[:, k], mids[:, k]]
     return ca.horzcat(*cols, nodes[:, N])
-
-
-def _interleave(nodes: np.ndarray, mids: np.ndarray) -> np.ndarray:
-    out = np.empty((nodes.shape[0], 2 * mids.shape[1] + 1))
-    out[:, ::2], out[:, 1::2] = nodes, mids
-    return out
 
 
 def _locate(t: np.ndarray, point_times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -192,8 +209,8 @@ class _Builder(SymbolicTrajectory):
             v_nodes = self._node_matrix("v", guess["v"], b.v_lower, b.v_upper, self.v_scale)
             self.a = self._matrix("a", guess["a"], b.a_lower, b.a_upper, self.a_scale)
             h = np.diff(self.mesh_c[::2])
-            self.q = _with_midpoints(q_nodes, hermite_midpoints(q_nodes, v_nodes, h))
-            self.v = _with_midpoints(v_nodes, hermite_midpoints(v_nodes, self.a[:, ::2], h))
+            self.q = interleave_midpoints(q_nodes, hermite_midpoints(q_nodes, v_nodes, h))
+            self.v = interleave_midpoints(v_nodes, hermite_midpoints(v_nodes, self.a[:, ::2], h))
         else:
             self.q = self._matrix("q", guess["q"], b.q_lower, b.q_upper, self.q_scale)
             self.v = self._matrix("v", guess["v"], b.v_lower, b.v_upper, self.v_scale)
@@ -577,7 +594,7 @@ class HermiteSimpson(Transcription):
                                 (x1 - xk - h / 6 * (fk + 4 * fm + f1)) / scm, lower=0, upper=0)
             if not traj.compressed:  # (compressed: the midpoints are this row's solution)
                 traj.add_constraint(f"midpoint_{label}",
-                                    (xm - (xk + x1) / 2 - h / 8 * (fk - f1)) / scm,
+                                    hermite_defect(xm, x[:, ::2], xd[:, ::2], h) / scm,
                                     lower=0, upper=0)
 
         for element in problem.forces:
@@ -630,8 +647,8 @@ class HermiteSimpson(Transcription):
                     out[name] = part.reshape(shape, order="F")
             if compressed:
                 q, v, a = out["q"], out["v"], out["a"]
-                out["q"] = _interleave(q, hermite_midpoints(q, v, h_nodes))
-                out["v"] = _interleave(v, hermite_midpoints(v, a[:, ::2], h_nodes))
+                out["q"] = interleave_midpoints(q, hermite_midpoints(q, v, h_nodes))
+                out["v"] = interleave_midpoints(v, hermite_midpoints(v, a[:, ::2], h_nodes))
             if tau_of is not None:
                 out["tau"] = np.asarray(tau_of(np.asarray(w, float).reshape(-1)), float)
             T = float(out["final_time"][0, 0]) if is_free else problem.horizon.guess
