@@ -202,8 +202,9 @@ def test_the_arms_held_config_declares_hanging_arms_and_keeps_the_config_s_range
 
 def test_the_held_arms_are_priced_dear_and_nothing_else_is(tmp_path: Path) -> None:
     """The held solve prices each arm DOF below the girdle at least HELD_ARM_PRICE, both
-    sides named alike (a walk's weights act on twins); a dearer price of the config's, the
-    clavicles' and the legs' weights stay as they are."""
+    sides named alike (a walk's weights act on twins), but for the long-axis rotations
+    (HELD_AT_CONFIG_PRICE); a dearer price of the config's, the clavicles' and the legs'
+    weights stay as they are."""
     data = human55_walk_data(4)
     data["measure"] = {**data.get("measure", {}), "kind": "effort",
                        "joint_weights": {"left_shoulder_flexion": 400.0,
@@ -213,7 +214,9 @@ def test_the_held_arms_are_priced_dear_and_nothing_else_is(tmp_path: Path) -> No
     weights = walk.arms_held_config(cfg).joint_weights()
     assert weights["left_shoulder_flexion"] == weights["right_shoulder_flexion"] == 1000.0
     assert weights["left_wrist_flexion"] == weights["right_wrist_flexion"] == 5000.0
-    assert weights["left_elbow_pronation"] == weights["right_elbow_pronation"] == 1000.0
+    assert weights["left_elbow_flexion"] == weights["right_elbow_flexion"] == 1000.0
+    for rotation in ("elbow_pronation", "shoulder_rotation"):  # (the config's price: 1)
+        assert f"left_{rotation}" not in weights and f"right_{rotation}" not in weights
     assert weights["left_hip_flexion"] == 2.0 and "right_hip_flexion" not in weights
     assert not any("clavicle" in dof for dof in weights)
     assert cfg.joint_weights()["left_shoulder_flexion"] == 400.0  # the config unchanged

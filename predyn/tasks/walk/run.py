@@ -890,12 +890,20 @@ ARMS_HELD = {"left_shoulder_abduction": (-10.0, 30.0), "left_elbow_flexion": (0.
 #: prices 41 + 20 iterations, 41 s, to 0.17346 s with the pelvis turning 50 deg; held at
 #: 1000, 42 + 28 iterations, 48 s, to 0.16797 s in its own NLP (27/33 within 2 SD).
 HELD_ARM_PRICE = 1000.0
+#: The arm DOF the held solve leaves at the config's price: the rotations about the arm's own
+#: long axes. With the elbow almost straight they move hardly any mass off their axes, so
+#: the measure barely sees them. Held dear on the coarse mesh, they stayed where the start put
+#: them, and the fine solve spent its last iterations turning them 20-35 deg: 63
+#: factorizations against 52 when the coarse mesh turns them too, the same gait
+#: (docs/walking.md, Speed).
+HELD_AT_CONFIG_PRICE = ("left_shoulder_rotation", "left_elbow_pronation")
 
 
 def arms_held_config(cfg: WalkConfig, both_sides: bool = False) -> WalkConfig:
     """The config with the arms held by :data:`ARMS_HELD` (the config's own ranges of those
-    DOF kept) and priced at least :data:`HELD_ARM_PRICE` each; ``both_sides``: named for
-    the right arm too (a stride's ranges have no twins)."""
+    DOF kept) and priced at least :data:`HELD_ARM_PRICE` each, but for the long-axis
+    rotations (:data:`HELD_AT_CONFIG_PRICE`); ``both_sides``: named for the right arm too (a
+    stride's ranges have no twins)."""
     ranges = dict(ARMS_HELD)
     if both_sides:
         ranges |= {twin_name(k): v for k, v in ARMS_HELD.items()}
@@ -904,6 +912,8 @@ def arms_held_config(cfg: WalkConfig, both_sides: bool = False) -> WalkConfig:
     if isinstance(data["measure"], dict):  # (a measure of several terms keeps its weights)
         weights = data["measure"].get("joint_weights") or {}
         for left in human55.arm_below_girdle("left"):
+            if left in HELD_AT_CONFIG_PRICE:
+                continue
             # both sides named, with one weight: a walk's weights act on twins too
             price = max(float(weights.get(left, weights.get(twin_name(left), 1.0))),
                         HELD_ARM_PRICE)
