@@ -58,11 +58,11 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 from pydantic import BaseModel
 
 from predyn.config.loader import config_from_data, read_yaml
 from predyn.solution import Solution, copy_solution
+from predyn.solve.multipliers import save as save_multipliers
 from predyn.tasks.walk import run as walk
 from predyn.tasks.walk.library import LIBRARY, MULTIPLIERS, SCALES, entries
 from predyn.tasks.walk.run import STAIR_FIRST_RISE
@@ -210,7 +210,7 @@ def polish(name: str, config: ConfigFile, dest: Path) -> dict[str, object]:
                 shutil.rmtree(dest / SCALES)
             copy_solution(dest, dest / SCALES)
             copy_solution(out, dest)
-            np.savez(dest / MULTIPLIERS, **step.multipliers)
+            save_multipliers(dest, step.multipliers)
     return row
 
 

@@ -56,3 +56,23 @@ def test_what_cannot_fit_is_not_used():
     bare = {"lam_x": np.zeros(2), "lam_g": np.zeros(5)}
     assert fitted(bare, 2, 7, [("dynamics", 2), ("new", 2), ("contact", 3)]) == (None, 0)
     assert fitted(None, 2, 5, SOURCE) == (None, 0)
+
+
+def test_a_saved_set_reads_back_with_its_layout_and_none_clears_the_folder(tmp_path):
+    from predyn.solve.multipliers import BLOCK_ROWS, MULTIPLIERS_FILE, load, save
+
+    assert load(tmp_path) is None  # (nothing saved)
+    lam = _lam()
+    assert save(tmp_path, lam) == tmp_path / MULTIPLIERS_FILE
+    got = load(tmp_path)
+    assert set(got) == set(lam)
+    for key in ("lam_x", "lam_g", BLOCK_ROWS):
+        np.testing.assert_array_equal(got[key], lam[key])
+    assert [str(n) for n in got[BLOCK_NAMES]] == [name for name, _ in SOURCE]
+    assert fitted(got, 2, 5, SOURCE)[0] is got  # (a start for the same NLP, as saved)
+    assert [p.name for p in tmp_path.iterdir()] == [MULTIPLIERS_FILE]  # (no temporary)
+    # another solve without multipliers leaves no stale set beside its solution
+    assert save(tmp_path, None) is None and load(tmp_path) is None
+    assert not any(tmp_path.iterdir())
+    np.savez(tmp_path / MULTIPLIERS_FILE, lam_x=lam["lam_x"])  # (a file without lam_g)
+    assert load(tmp_path) is None

@@ -65,6 +65,19 @@ def test_three_point_sweep_table_continuation_and_resume(tmp_path, capsys):
     assert {r["folder"]: (out / r["folder"] / SOLUTION_FILE).stat().st_mtime_ns
             for r in again} == solved
     assert [r["objective"] for r in again] == [r["objective"] for r in rows]
+    # each point's multipliers lie beside its solution, so a resumed sweep's next point
+    # starts from them as it did in the first run: point 1 solved again, warm from point 0
+    # read back from its folder (a skipped point)
+    from predyn.solve.multipliers import MULTIPLIERS_FILE
+    from predyn.studies.sweep import MARKER_FILE
+
+    assert all((out / r["folder"] / MULTIPLIERS_FILE).is_file() for r in rows)
+    (out / rows[1]["folder"] / MARKER_FILE).unlink()
+    assert main(args) == 0
+    resumed = _rows(out / "sweep.csv")
+    assert [r["skipped"] for r in resumed] == ["True", "False", "True"]
+    assert resumed[1]["warm_start"] == "True" and resumed[1]["multipliers_warm_start"] == "True"
+    assert float(resumed[1]["objective"]) == pytest.approx(obj[1], rel=1e-6)
 
 
 def test_a_killed_worker_s_task_is_retried_and_the_sweep_finishes(tmp_path):

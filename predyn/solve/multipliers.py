@@ -22,11 +22,17 @@ duals in its first iterations, at the cost of those iterations.
 from __future__ import annotations
 
 from difflib import SequenceMatcher
+from pathlib import Path
 
 import numpy as np
 
+from predyn.atomic import atomic_write
+
 #: keys of a multiplier set (``Solution.multipliers``) that carry its NLP's block layout
 BLOCK_NAMES, BLOCK_ROWS = "g_block_names", "g_block_rows"
+#: a multiplier set's file beside the ``solution.npz`` it belongs to (a library entry's, a
+#: sweep point's)
+MULTIPLIERS_FILE = "multipliers.npz"
 
 
 def with_layout(lam_x: np.ndarray, lam_g: np.ndarray,
@@ -74,3 +80,27 @@ def fitted(lam: dict[str, np.ndarray] | None, n_x: int, n_g: int,
     if filled == 0:
         return None, 0
     return with_layout(lam["lam_x"], out, blocks), int(n_g - filled)
+
+
+def save(folder: str | Path, lam: dict[str, np.ndarray] | None) -> Path | None:
+    """Write ``lam`` as ``folder/multipliers.npz`` (whole or not at all), beside the solution
+    it belongs to; ``None`` removes a set left there by an earlier solve, so that a folder
+    never pairs a solution with another solve's multipliers. Returns the file written."""
+    path = Path(folder) / MULTIPLIERS_FILE
+    if lam is None:
+        path.unlink(missing_ok=True)
+        return None
+    return atomic_write(path, lambda fh: np.savez(fh, **lam), mode="wb")
+
+
+def load(folder: str | Path) -> dict[str, np.ndarray] | None:
+    """The multiplier set in ``folder`` (:func:`save`), with its NLP's block layout when it
+    has one; None when there is none or it lacks ``lam_x`` or ``lam_g``."""
+    path = Path(folder) / MULTIPLIERS_FILE
+    if not path.is_file():
+        return None
+    with np.load(path) as data:
+        if not {"lam_x", "lam_g"} <= set(data.files):
+            return None
+        return {k: np.asarray(data[k], float if k.startswith("lam_") else None)
+                for k in ("lam_x", "lam_g", BLOCK_NAMES, BLOCK_ROWS) if k in data.files}

@@ -41,7 +41,8 @@ def predict(cfg: BaseModel, out: Path | None = None, start: Solution | None = No
     sagittal`` and no ``out`` starts from the kinematic pattern: the stage needs a folder);
     with it the solve starts from ``start`` stretched to this problem's horizon, with IPOPT's
     warm-start options and ``start.multipliers`` when it carries them (a solution solved in
-    this or a worker's process, not one read from its folder) and they fit the NLP
+    this or a worker's process, or a sweep point's read back with the multipliers its solve
+    saved beside it; ``Solution.load`` alone reads none) and they fit the NLP
     (docs/walking.md, Speed: a sweep of seven walking speeds in 25 % fewer iterations). The
     task's point predictor (``predyn.tasks.TASKS``) does the work; a task whose files are
     not predictions (``identify``) is a :class:`ConfigError` at ``task``.

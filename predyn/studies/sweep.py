@@ -36,6 +36,8 @@ from predyn.config.loader import config_from_data, read_yaml
 from predyn.config.overrides import apply_overrides
 from predyn.errors import InputError
 from predyn.solution import Solution
+from predyn.solve.multipliers import load as load_multipliers
+from predyn.solve.multipliers import save as save_multipliers
 from predyn.tasks import prediction_task
 
 POINTS_DIR = "points"
@@ -128,6 +130,9 @@ def _solve_point(data: dict[str, Any], source: str, folder: str,
     cfg = config_from_data(data, source)
     t0, c0 = time.perf_counter(), time.process_time()
     sol = predict(cfg, Path(folder), start=start).solution
+    # (beside the point's solution, so that a resumed sweep's next point starts from them
+    # too, as from a neighbour solved in this run)
+    save_multipliers(folder, sol.multipliers if sol.converged else None)
     row = summary_row(sol)
     row["wall_time_s"] = time.perf_counter() - t0
     # CPU time of the worker process: on a shared machine wall time says how busy it was
@@ -242,10 +247,13 @@ def run_sweep(config: str | Path, vary: list[tuple[str, list[Any]]], out: str | 
 
 
 def _load(folder: Path) -> Solution | None:
+    """A finished point's solution, with the multipliers its solve left beside it."""
     try:
-        return Solution.load(folder)
+        sol = Solution.load(folder)
     except InputError:
         return None
+    sol.multipliers = load_multipliers(folder)
+    return sol
 
 
 def columns(rows: list[dict[str, Any]], keys: list[str]) -> list[str]:

@@ -29,7 +29,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from predyn.solution import Solution
-from predyn.solve.multipliers import BLOCK_NAMES, BLOCK_ROWS
+from predyn.solve.multipliers import MULTIPLIERS_FILE
+from predyn.solve.multipliers import load as load_multipliers
 from predyn.task.contact import same_ground
 from predyn.tasks.walk.schema import ContactConfig
 
@@ -143,7 +144,7 @@ def library_guess(pred: WalkPrediction, gait: LibraryGait):  # noqa: ANN201 - Gu
     return gait.solution.resampled_guess(pred.step_time)
 
 
-MULTIPLIERS = "multipliers.npz"
+MULTIPLIERS = MULTIPLIERS_FILE
 #: folder of the solution the entry's NLP took its scales from (with its multipliers)
 SCALES = "scales"
 
@@ -167,12 +168,4 @@ def library_multipliers(gait: LibraryGait) -> dict[str, np.ndarray] | None:
     walk of the same task (same mesh) started from the entry builds the same NLP and starts
     IPOPT from them too (``Study.solve`` ignores them for an NLP of another shape).
     """
-    path = gait.folder / MULTIPLIERS
-    if not path.is_file():
-        return None
-    with np.load(path) as data:
-        if not {"lam_x", "lam_g"} <= set(data.files):
-            return None
-        # (the set as saved: with its NLP's block layout, when it has one)
-        return {k: np.asarray(data[k], float if k.startswith("lam_") else None)
-                for k in ("lam_x", "lam_g", BLOCK_NAMES, BLOCK_ROWS) if k in data.files}
+    return load_multipliers(gait.folder)
