@@ -76,3 +76,7 @@ def test_a_saved_set_reads_back_with_its_layout_and_none_clears_the_folder(tmp_p
     assert not any(tmp_path.iterdir())
     np.savez(tmp_path / MULTIPLIERS_FILE, lam_x=lam["lam_x"])  # (a file without lam_g)
     assert load(tmp_path) is None
+    save(tmp_path, lam)
+    data = (tmp_path / MULTIPLIERS_FILE).read_bytes()
+    (tmp_path / MULTIPLIERS_FILE).write_bytes(data[: len(data) // 2])  # (cut short)
+    assert load(tmp_path) is None

@@ -21,6 +21,7 @@ duals in its first iterations, at the cost of those iterations.
 
 from __future__ import annotations
 
+import zipfile
 from difflib import SequenceMatcher
 from pathlib import Path
 
@@ -95,12 +96,16 @@ def save(folder: str | Path, lam: dict[str, np.ndarray] | None) -> Path | None:
 
 def load(folder: str | Path) -> dict[str, np.ndarray] | None:
     """The multiplier set in ``folder`` (:func:`save`), with its NLP's block layout when it
-    has one; None when there is none or it lacks ``lam_x`` or ``lam_g``."""
+    has one; None when there is none, it lacks ``lam_x`` or ``lam_g``, or it cannot be read
+    (a set is only a start: the solve it would have started begins from the motion alone)."""
     path = Path(folder) / MULTIPLIERS_FILE
     if not path.is_file():
         return None
-    with np.load(path) as data:
-        if not {"lam_x", "lam_g"} <= set(data.files):
-            return None
-        return {k: np.asarray(data[k], float if k.startswith("lam_") else None)
-                for k in ("lam_x", "lam_g", BLOCK_NAMES, BLOCK_ROWS) if k in data.files}
+    try:
+        with np.load(path) as data:
+            if not {"lam_x", "lam_g"} <= set(data.files):
+                return None
+            return {k: np.asarray(data[k], float if k.startswith("lam_") else None)
+                    for k in ("lam_x", "lam_g", BLOCK_NAMES, BLOCK_ROWS) if k in data.files}
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError):
+        return None
