@@ -87,6 +87,10 @@ assembled from per-point Jacobians (``transcription.block_jacobian``); ``unheld-
 a 55-DOF walk not started from its own gait (``--starts cold``) directly, without the held
 arms of ``walk.solve_arms_held_first``; ``held-at-own-price`` holds them at the config's own
 arm weights instead of ``walk.HELD_ARM_PRICE`` (docs/walking.md, Initial guess);
+``held-price=P`` holds them at P instead; ``held-at-config-price=DOF,...`` names the left
+arm DOF the held solve leaves at the config's price instead of
+``walk.HELD_AT_CONFIG_PRICE`` (``held-at-config-price=``, none: the previous version;
+docs/walking.md, Speed);
 ``kinematic-scales`` builds a library start's NLP scaled from the task's kinematic guess, as a
 sweep's point is (``predyn.studies.point``), without the entry's multipliers: the same
 optimum as the entry's NLP (the objective's weights come from the pattern), other scales
@@ -246,7 +250,7 @@ PROBES = ("degenerate-hessian", "stretched-multipliers", "fine-multipliers", "fr
           "distal-stiffness", "expand", "casadi-jacobian", "unheld-arms", "held-at-own-price",
           "kinematic-scales", "in-order-rows", "pivot-only-rows", "released-coarse",
           "exact-smoothing", "gauss-newton-objective", "tau-prox", "pattern-scales",
-          "coarse-tolerance")
+          "coarse-tolerance", "held-price", "held-at-config-price")
 #: ``distal-stiffness``'s DOF: the nearly flat directions of the reduced Hessian at the
 #: library entry (``scripts/curvature_walk.py --at library``): forearm, wrist and head,
 #: which have damping only
@@ -409,6 +413,16 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
         from predyn.tasks.walk import run as walk_run
 
         walk_run.HELD_ARM_PRICE = 0.0  # the held solve keeps the config's arm weights
+    elif name == "held-price":
+        from predyn.tasks.walk import run as walk_run
+
+        walk_run.HELD_ARM_PRICE = float(value)  # (arms_held_config reads it when it runs)
+    elif name == "held-at-config-price":
+        from predyn.tasks.walk import run as walk_run
+
+        # the left arm DOF the held solve leaves at the config's price (none: the previous
+        # version, every arm DOF below the girdle priced dear)
+        walk_run.HELD_AT_CONFIG_PRICE = tuple(d for d in value.split(",") if d)
     elif name == "kinematic-scales":
         from predyn.tasks.walk import run as walk_run
 

@@ -62,9 +62,10 @@ from pydantic import BaseModel
 
 from predyn.config.loader import config_from_data, read_yaml
 from predyn.solution import Solution, copy_solution
+from predyn.solve.multipliers import MULTIPLIERS_FILE
 from predyn.solve.multipliers import save as save_multipliers
 from predyn.tasks.walk import run as walk
-from predyn.tasks.walk.library import LIBRARY, MULTIPLIERS, SCALES, entries
+from predyn.tasks.walk.library import LIBRARY, SCALES, entries
 from predyn.tasks.walk.run import STAIR_FIRST_RISE
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -194,7 +195,7 @@ def polish(name: str, config: ConfigFile, dest: Path) -> dict[str, object]:
         # (an entry without multipliers, a new one, takes its polish whatever it costs: a
         # walk from an entry without them stalls at the optimum, docs/walking.md, Speed)
         higher = step.objective > entry.objective * (1 + POLISH_RISE)
-        rose = higher and (dest / MULTIPLIERS).is_file()
+        rose = higher and (dest / MULTIPLIERS_FILE).is_file()
         if higher:
             row["kept"] = not rose
             print(f"{name}: the polish rose from {entry.objective:.5f} to "

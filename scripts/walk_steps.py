@@ -17,16 +17,16 @@ span a whole trajectory of one DOF moves it rigidly: a direction the measure bar
 fine solve). ``--hold DOF=LO,HI`` (degrees; repeatable; the left DOF of a twin pair holds
 both) declares that range on the config first, a diagnostic of what a direction costs when
 it cannot move (the arms may not be held in a shipped walk). The re-solve's result folder
-is ``RUN/steps``.
+is ``RUN/steps``, its IPOPT log (level 7) ``RUN/steps_ipopt.txt``.
 
-Prints one line per iteration and ends with one JSON line (iterations, objective, status
-and, per iteration, the step's largest component and the named top ones).
+Prints one line per iteration and ends with one JSON line (iterations, IPOPT's numerical
+factorizations, objective, status and, per iteration, the step's largest component and the
+named top ones).
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import os
 import sys
@@ -42,8 +42,8 @@ import numpy as np  # noqa: E402
 
 from predyn.config.loader import CONFIG_COPY, config_from_data, read_yaml  # noqa: E402
 from predyn.solution import Solution  # noqa: E402
-from predyn.solution.solution import TRAJECTORIES_FILE  # noqa: E402
 from predyn.solve import ipopt  # noqa: E402
+from predyn.solve.stats import log_options, parse_ipopt_log  # noqa: E402
 from predyn.tasks.walk import run as walk  # noqa: E402
 
 
@@ -74,18 +74,10 @@ class IterateRecorder:
         ipopt._Progress.__init__, ipopt._Progress.eval = self._saved
 
 
-def row_names(folder: Path) -> dict[str, list[str]]:
-    """DOF names of the q/v/a rows and of the torque rows, from a solution's trajectories."""
-    with (folder / TRAJECTORIES_FILE).open() as fh:
-        header = next(csv.reader(fh))
-    name = lambda column, prefix: column[len(prefix):column.index("[")]  # noqa: E731
-    return {"dof": [name(c, "q_") for c in header if c.startswith("q_")],
-            "tau": [name(c, "tau_") for c in header
-                    if c.startswith("tau_") and not c.startswith("tau_passive_")]}
-
-
 def label(nlp, index: int, names: dict[str, list[str]]) -> str:  # noqa: ANN001
-    """The unknown behind scaled component ``index`` of the NLP's x: ``kind:row@point``."""
+    """The unknown behind scaled component ``index`` of the NLP's x: ``kind:row@point``
+    (``names``: the DOF of the q, v, a rows under ``"dof"``, of the torque rows under
+    ``"tau"``)."""
     e = np.zeros(nlp.x.shape[0])
     e[index] = 1.0
     for kind, value in nlp.unpack(e).items():
@@ -100,16 +92,28 @@ def label(nlp, index: int, names: dict[str, list[str]]) -> str:  # noqa: ANN001
     return f"x[{index}]"
 
 
-def held_config(run: Path, holds: list[str]):  # noqa: ANN201 - a WalkConfig
+def parse_hold(hold: str) -> tuple[str, list[float]] | None:
+    """``DOF=LO,HI`` (degrees) as (DOF, [LO, HI]), or None when it is not of that form."""
+    dof, _, values = hold.partition("=")
+    parts = values.split(",")
+    try:
+        bounds = [float(v) for v in parts]
+    except ValueError:
+        return None
+    if not dof.strip() or len(bounds) != 2 or not np.all(np.isfinite(bounds)):
+        return None
+    return dof.strip(), bounds
+
+
+def held_config(run: Path, holds: dict[str, list[float]], log: Path):  # noqa: ANN201
+    """RUN's config with the declared ranges ``holds`` (deg) and IPOPT's detailed log
+    written to ``log`` (:func:`predyn.solve.stats.log_options`)."""
     data = read_yaml(run / CONFIG_COPY)
-    ranges = dict(data.get("joint_ranges") or {})
-    for hold in holds:
-        dof, _, values = hold.partition("=")
-        lo, hi = (float(v) for v in values.split(","))
-        ranges[dof.strip()] = [lo, hi]
-    if ranges:
-        data["joint_ranges"] = ranges
-    data.setdefault("solver", {})["progress_every"] = 0
+    if holds:
+        data["joint_ranges"] = {**(data.get("joint_ranges") or {}), **holds}
+    solver = data.setdefault("solver", {})
+    solver["progress_every"] = 0
+    solver["ipopt"] = {**(solver.get("ipopt") or {}), **log_options(log)}
     return config_from_data(data, run / CONFIG_COPY)
 
 
@@ -125,20 +129,17 @@ def main(argv: list[str] | None = None) -> int:
     if not (args.run / CONFIG_COPY).is_file() or not (coarse_dir / "solution.npz").is_file():
         ap.error(f"{args.run}: expected {CONFIG_COPY} and out/{walk.COARSE_DIR}/solution.npz "
                  "(a refined walk kept by bench_walk.py --keep)")
+    holds = {}
     for hold in args.hold:
-        dof, _, values = hold.partition("=")
-        parts = values.split(",")
-        try:
-            ok = bool(dof.strip()) and len(parts) == 2 and all(np.isfinite(float(v))
-                                                              for v in parts)
-        except ValueError:
-            ok = False
-        if not ok:
+        parsed = parse_hold(hold)
+        if parsed is None:
             ap.error(f"--hold: expected DOF=LO,HI in degrees, got {hold!r}")
-    cfg = held_config(args.run, args.hold)
-    coarse = Solution.load(coarse_dir)
-    names = row_names(coarse_dir)
+        holds[parsed[0]] = parsed[1]
     out = args.run / "steps"
+    ipopt_log = args.run / "steps_ipopt.txt"
+    cfg = held_config(args.run, holds, ipopt_log)
+    coarse = Solution.load(coarse_dir)
+    names = {"dof": coarse.dof_names, "tau": coarse.tau_names}
     t0 = time.perf_counter()
     with IterateRecorder() as recorder:
         sol = walk.refine(cfg, coarse, out, None, t0, plots=False)
@@ -151,7 +152,10 @@ def main(argv: list[str] | None = None) -> int:
         steps.append({"iteration": k, "max": float(np.abs(d).max()), "top": named})
         print(f"{k:3d}  |dx|inf {steps[-1]['max']:9.3e}  "
               + "  ".join(f"{n} {v:+.2e}" for n, v in named), flush=True)
+    # (the log of the last solve: each solve of the refinement writes it anew)
+    counts = parse_ipopt_log(ipopt_log.read_text(errors="replace"))
     result = {"run": str(args.run), "holds": args.hold, "iterations": sol.iterations,
+              "numeric_factorizations": counts["numeric_factorizations"],
               "status": sol.status, "objective": sol.objective,
               "wall_s": round(time.perf_counter() - t0, 1), "steps": steps}
     line = json.dumps(result)

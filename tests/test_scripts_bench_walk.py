@@ -100,6 +100,32 @@ def test_the_arm_hold_probes_take_the_hold_or_its_price_away(tmp_path, monkeypat
     assert solves == ["guess"]
 
 
+def test_the_held_price_probes_set_the_price_and_which_dof_keep_the_config_s(
+        tmp_path, monkeypatch) -> None:
+    """--probe held-price=P: the held arms priced P; --probe held-at-config-price= (none):
+    the long-axis rotations priced dear too, as in the previous version."""
+    from predyn.config import load_config
+    from predyn.tasks.walk import run as walk_run
+    from tests.conftest import human55_walk_data, write_config
+
+    for name in ("HELD_ARM_PRICE", "HELD_AT_CONFIG_PRICE"):
+        monkeypatch.setattr(walk_run, name, getattr(walk_run, name))  # restored afterwards
+    cfg = load_config(write_config(tmp_path, human55_walk_data(4), "w.yaml"))
+    own = cfg.joint_weights()["left_elbow_pronation"]
+    assert walk_run.arms_held_config(cfg).joint_weights()["left_elbow_pronation"] == own
+    _bench().apply_probe("held-price=600", None, None, 0.5)
+    weights = walk_run.arms_held_config(cfg).joint_weights()
+    assert weights["left_elbow_flexion"] == 600.0 and weights["left_elbow_pronation"] == own
+    _bench().apply_probe("held-at-config-price=", None, None, 0.5)
+    weights = walk_run.arms_held_config(cfg).joint_weights()
+    assert weights["left_elbow_pronation"] == weights["left_shoulder_rotation"] == 600.0
+    _bench().apply_probe("held-at-config-price=left_elbow_pronation,left_wrist_flexion",
+                         None, None, 0.5)
+    weights = walk_run.arms_held_config(cfg).joint_weights()
+    assert weights["left_wrist_flexion"] == cfg.joint_weights()["left_wrist_flexion"]
+    assert weights["left_shoulder_rotation"] == 600.0
+
+
 def test_the_released_coarse_probe_releases_the_arms_on_the_coarse_mesh_too(
         monkeypatch) -> None:
     """--probe released-coarse: a refinement's coarse mesh is no longer ended at its held

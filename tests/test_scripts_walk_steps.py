@@ -38,6 +38,9 @@ def test_every_step_of_the_fine_solve_is_named_and_the_solve_is_the_cold_walk_s(
     assert result["status"] == "Solve_Succeeded"
     assert result["objective"] == pytest.approx(fine.objective, rel=1e-9)
     assert result["iterations"] == fine.iterations == len(result["steps"])
+    # (counted from the re-solve's own IPOPT log: one factorization per step at least)
+    assert result["numeric_factorizations"] >= result["iterations"]
+    assert (run / "steps_ipopt.txt").is_file()
     dofs = set(fine.dof_names)
     for step in result["steps"]:
         assert len(step["top"]) == 3

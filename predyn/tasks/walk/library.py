@@ -29,7 +29,6 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from predyn.solution import Solution
-from predyn.solve.multipliers import MULTIPLIERS_FILE
 from predyn.solve.multipliers import load as load_multipliers
 from predyn.task.contact import same_ground
 from predyn.tasks.walk.schema import ContactConfig
@@ -144,7 +143,6 @@ def library_guess(pred: WalkPrediction, gait: LibraryGait):  # noqa: ANN201 - Gu
     return gait.solution.resampled_guess(pred.step_time)
 
 
-MULTIPLIERS = MULTIPLIERS_FILE
 #: folder of the solution the entry's NLP took its scales from (with its multipliers)
 SCALES = "scales"
 
