@@ -66,7 +66,7 @@ passive_moments: {scale: 1.0, legs: riener-edrich, mtp: dhondt2024}
 actuators: {time_constant: 0.035}
 # 24 intervals (22 ms each), solved cold on 12 first: the mesh study's (docs/walking.md, Mesh
 # study): from 24 to 64 intervals the step widens 0.084 -> 0.104 m, the knee's swing peak
-# rises 57 -> 62 deg, the effort 9 % (not converged; the cold walk at 24 takes ~57-70 s); at 12
+# rises 57 -> 62 deg, the effort 9 % (not converged; the cold walk at 24 takes ~58-66 s); at 12
 # the step is 1 cm wide. A library start solves the 24 intervals at once.
 # torque_scale_floor: an unloaded torque (a hanging arm) is scaled by at least 10 % of its limit.
 transcription: {nodes: 24, first_nodes: 12, torque_scale_floor: 0.1}

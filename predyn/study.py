@@ -272,8 +272,13 @@ class Study:
 #: library gait (docs/walking.md, Speed): against mu 1e-4 and pushes of 1e-6, these reach
 #: lower optima in fewer iterations (walk_fast 49 instead of 60, walk_backpack 55 instead of
 #: 58), and the stride from two library steps stays near them (-1.4 % instead of +2.0 %).
+#: A start without multipliers sets each bound multiplier to mu / (distance to its bound),
+#: on the central path of that small mu, not to 1 (IPOPT's default, meant for mu = 0.1, far
+#: off it): the cold walk's fine solve 26 iterations instead of 36, the pendulum's warm
+#: starts as few as with the start's multipliers (a start with them ignores this option).
 WARM_START_OPTIONS: dict[str, object] = {"mu_init": 1e-6, "bound_push": 1e-8,
-                                         "bound_frac": 1e-8}
+                                         "bound_frac": 1e-8,
+                                         "bound_mult_init_method": "mu-based"}
 
 #: IPOPT stops that a restart from the last iterate can get past: the line search failed.
 RESTARTABLE = {"Restoration_Failed", "Search_Direction_Becomes_Too_Small",

@@ -152,7 +152,10 @@ def test_warm_start_with_multipliers(pendulum, true_motion):
     warm = study.solve(cold.resampled_guess(1.79), warm_start=True,
                        multipliers=cold.multipliers)
     assert warm.summary["multipliers_warm_start"] is True
-    assert warm.converged and warm.iterations <= plain.iterations < cold.iterations
+    # at a solution both stay: its multipliers, or bound multipliers set from the barrier
+    # parameter (WARM_START_OPTIONS), leave IPOPT one or two iterations from the stop
+    assert warm.converged and plain.converged
+    assert max(warm.iterations, plain.iterations) <= 2 < cold.iterations
     assert warm.objective == pytest.approx(cold.objective, rel=1e-6)
     other = Study(problem, HermiteSimpson(30), IpoptSolver(), log=None).solve(
         cold.resampled_guess(1.79), warm_start=True, multipliers=cold.multipliers)
