@@ -10,6 +10,7 @@ from predyn.solve import IpoptSolver
 from predyn.solve.stats import (
     factorization_wall,
     function_stats,
+    line_search_starts,
     log_options,
     parse_ipopt_log,
     perturbed_iterations,
@@ -81,3 +82,31 @@ def test_a_real_solve_is_counted(tmp_path) -> None:
     assert res.iterations > 0 and s["search_directions"] >= res.iterations
     assert s["numeric_factorizations"] >= s["trial_factorizations"] >= res.iterations
     assert s["functions"]["nlp_hess_l"]["calls"] >= res.iterations
+
+
+def test_the_first_trial_of_each_line_search_is_read() -> None:
+    text = """--> Starting line search in iteration 0 <--
+Starting checks for alpha (primal) = 7.12e-01
+Starting checks for alpha (primal) = 3.56e-01
+--> Starting line search in iteration 1 <--
+Starting checks for alpha (primal) = 1.00e+00
+--> Starting line search in iteration 2 <--
+"""
+    assert line_search_starts(text) == {0: 0.712, 1: 1.0}
+    assert line_search_starts("") == {}
+
+
+def test_a_step_cut_by_a_row_s_slack_is_seen(tmp_path) -> None:
+    """min (x - 2)^2 with x <= 1 as a row, from x = 0: the Newton step to 2 crosses the row,
+    so the fraction-to-the-boundary rule cuts the first step short of the full one."""
+    x = ca.MX.sym("x", 1)
+    nlp = NLP(x=x, f=(x[0] - 2) ** 2, g=x[0], lbx=np.array([-10.0]), ubx=np.array([10.0]),
+              lbg=np.array([-np.inf]), ubg=np.array([1.0]), x0=np.array([0.0]),
+              constraint_groups={}, unpack=lambda w: {})
+    log = tmp_path / "ipopt.txt"
+    res = IpoptSolver(options=log_options(log)).solve(nlp)
+    starts = line_search_starts(log.read_text())
+    assert res.success and res.x[0] == pytest.approx(1.0, abs=1e-6)
+    assert sorted(starts) == list(range(res.iterations))
+    assert all(0.0 < a <= 1.0 for a in starts.values())
+    assert starts[0] < 1.0

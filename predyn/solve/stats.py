@@ -28,6 +28,8 @@ _SYMBOLIC = "Calling MUMPS-1 for symbolic factorization"
 _TRIALS = re.compile(r"Number of trial factorizations performed:\s*(\d+)")
 _FACTOR_SIZE = re.compile(r"Number of doubles for MUMPS to hold factorization \(INFO\(9\)\)"
                           r"\s*=\s*(\d+)")
+_LINE_SEARCH = re.compile(r"--> Starting line search in iteration (\d+) <--")
+_FIRST_TRIAL = re.compile(r"Starting checks for alpha \(primal\) = (\S+)")
 _TIMING = re.compile(r"^\s*([A-Za-z0-9][A-Za-z0-9 ]*?)\.*:\s*([0-9.eE+-]+)\s*"
                      r"\(sys:\s*([0-9.eE+-]+)\s*wall:\s*([0-9.eE+-]+)\)")
 
@@ -61,6 +63,20 @@ def parse_ipopt_log(text: str) -> dict[str, object]:
             "symbolic_factorizations": text.count(_SYMBOLIC),
             "search_directions": len(trials), "trial_factorizations": sum(trials),
             "timing": timing, "factor_doubles": max(sizes) if sizes else None}
+
+
+def line_search_starts(text: str) -> dict[int, float]:
+    """``{k: alpha}``: the first trial step of the line search in iteration k of an IPOPT log
+    written with :func:`log_options`, the largest step the fraction-to-the-boundary rule
+    allows (1 when no bound, slack or multiplier cuts the step). The step that made
+    iterate k + 1 is that trial or a shorter one (the log's ``ls`` column counts them)."""
+    out: dict[int, float] = {}
+    parts = _LINE_SEARCH.split(text)
+    for k, body in zip(parts[1::2], parts[2::2], strict=True):
+        m = _FIRST_TRIAL.search(body)
+        if m is not None and int(k) not in out:
+            out[int(k)] = float(m.group(1))
+    return out
 
 
 def function_stats(stats: dict) -> dict[str, dict[str, float]]:
