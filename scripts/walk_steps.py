@@ -8,18 +8,18 @@ Usage::
 ``RUN`` is the folder of a walk refined from a coarse mesh, as ``bench_walk.py --keep DIR``
 keeps a cold run (``RUN/config.yaml``, the coarse solution in ``RUN/out/coarse``). The fine
 mesh is solved again warm from that coarse solution (``walk.refine``, as the cold walk does)
-with every IPOPT iterate recorded (through the progress callback), and for each iteration
-the largest components of the step x_{k+1} − x_k (the scaled unknowns IPOPT sees) are named:
-``q:left_elbow_pronation@24`` is that DOF's angle at collocation point 24 (``v``, ``a``,
+with every IPOPT iterate recorded (``predyn.solve.ipopt.recording_iterates``), and for each
+iteration the largest components of the step x_{k+1} − x_k (the scaled unknowns IPOPT sees)
+are named: ``q:left_elbow_pronation@24`` is that DOF's angle at collocation point 24 (``v``, ``a``,
 ``tau`` alike; a force element's unknowns by their row). A step whose largest components
 span a whole trajectory of one DOF moves it rigidly: a direction the measure barely sees
 (docs/walking.md, Speed: the arms' long-axis rotations, from iteration 22 of the cold walk's
 fine solve). ``--hold DOF=LO,HI`` (degrees; repeatable; the left DOF of a twin pair holds
 both) declares that range on the config first, a diagnostic of what a direction costs when
 it cannot move (the arms may not be held in a shipped walk); ``--set KEY=VALUE`` sets a
-config key the same way (``arm_clearance=false``, ``solver.ipopt.mu_init=1e-4``; VALUE as
-YAML). The re-solve's result folder is ``RUN/steps``, its IPOPT log (level 7)
-``RUN/steps_ipopt.txt``.
+config key the same way (``arm_clearance=false``, ``solver.ipopt.mu_init=1.0e-4``; VALUE
+as YAML, where a float needs its point: ``1e-4`` is a string). The re-solve's result folder
+is ``RUN/steps``, its IPOPT log (level 7) ``RUN/steps_ipopt.txt``.
 
 Each step also reports ``alpha_max``, the largest step the fraction-to-the-boundary rule
 allowed it (the first trial of its line search in the log,
@@ -61,35 +61,6 @@ from predyn.solution import Solution  # noqa: E402
 from predyn.solve import ipopt  # noqa: E402
 from predyn.solve.stats import line_search_starts, log_options, parse_ipopt_log  # noqa: E402
 from predyn.tasks.walk import run as walk  # noqa: E402
-
-
-class IterateRecorder:
-    """Every iterate of the solves made while it is active, per NLP (IPOPT's callback)."""
-
-    def __init__(self) -> None:
-        #: per solve: (its NLP, the iterates x, the constraint values g at them)
-        self.solves: list[tuple[object, list[np.ndarray], list[np.ndarray]]] = []
-
-    def __enter__(self) -> IterateRecorder:
-        init, evaluate = ipopt._Progress.__init__, ipopt._Progress.eval
-        self._saved = (init, evaluate)
-        solves = self.solves
-
-        def recording_init(progress, nlp, display):  # noqa: ANN001, ANN202
-            init(progress, nlp, display)
-            solves.append((nlp, [], []))
-
-        def recording_eval(progress, arg):  # noqa: ANN001, ANN202
-            out = evaluate(progress, arg)
-            solves[-1][1].append(progress.last_x.copy())
-            solves[-1][2].append(np.asarray(arg[2], float).reshape(-1).copy())
-            return out
-
-        ipopt._Progress.__init__, ipopt._Progress.eval = recording_init, recording_eval
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        ipopt._Progress.__init__, ipopt._Progress.eval = self._saved
 
 
 def label(nlp, index: int, names: dict[str, list[str]]) -> str:  # noqa: ANN001
@@ -234,12 +205,13 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     try:  # (a --set value the schema or IPOPT refuses: one line naming the key)
         cfg = held_config(args.run, holds, ipopt_log, sets)
-        with IterateRecorder() as recorder:
+        with ipopt.recording_iterates() as solves:
             sol = walk.refine(cfg, coarse, out, None, t0, plots=False)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    nlp, iterates, values = recorder.solves[-1]  # (the fine solve's last NLP)
+    fine = solves[-1]  # (the fine solve's last NLP)
+    nlp, iterates, values = fine.nlp, fine.x, fine.g
     # (the log of the last solve: each solve of the refinement writes it anew)
     text = ipopt_log.read_text(errors="replace")
     counts, alpha_max = parse_ipopt_log(text), line_search_starts(text)

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import sys
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import TextIO
 
@@ -106,6 +108,32 @@ class SolverResult:
         return REASONS.get(self.status, self.status)
 
 
+@dataclass(eq=False)
+class RecordedSolve:
+    """The iterates of one IPOPT solve as IPOPT reported them (scaled x, the constraint
+    values g at them), the starting point first: what :func:`recording_iterates` keeps."""
+
+    nlp: NLP
+    x: list[np.ndarray] = field(default_factory=list)
+    g: list[np.ndarray] = field(default_factory=list)
+
+
+_RECORDINGS: list[list[RecordedSolve]] = []
+
+
+@contextmanager
+def recording_iterates() -> Iterator[list[RecordedSolve]]:
+    """Every iterate of every IPOPT solve made inside the block, one :class:`RecordedSolve`
+    a solve, in order (a diagnostic: ``scripts/walk_steps.py`` names what each step moved).
+    Copies of x and g are kept, so a long solve of a large NLP holds them all in memory."""
+    solves: list[RecordedSolve] = []
+    _RECORDINGS.append(solves)
+    try:
+        yield solves
+    finally:  # (by identity: two recordings of the same solves compare equal)
+        del _RECORDINGS[next(i for i, r in enumerate(_RECORDINGS) if r is solves)]
+
+
 class _Progress(ca.Callback):
     """IPOPT iteration callback: feeds the progress display and remembers the last iterate."""
 
@@ -115,6 +143,9 @@ class _Progress(ca.Callback):
         self.nx, self.ng = nlp.x.shape[0], nlp.g.shape[0]
         self.iteration = -1
         self.last_x = np.asarray(nlp.x0, float).copy()
+        self.recorded = [RecordedSolve(nlp) for _ in _RECORDINGS]
+        for solves, solve in zip(_RECORDINGS, self.recorded, strict=True):
+            solves.append(solve)
         self.construct("predyn_progress", {})
 
     def get_n_in(self):
@@ -142,6 +173,9 @@ class _Progress(ca.Callback):
     def eval(self, arg):
         self.iteration += 1
         self.last_x = np.asarray(arg[0], float).reshape(-1).copy()
+        for solve in self.recorded:
+            solve.x.append(self.last_x.copy())
+            solve.g.append(np.asarray(arg[2], float).reshape(-1).copy())
         if self.display is not None:
             x, f, g = self.last_x, float(arg[1]), np.asarray(arg[2], float).reshape(-1).copy()
             self.display.update(self.iteration, lambda: self.nlp.measure_value(x, f),
