@@ -90,7 +90,9 @@ arm weights instead of ``walk.HELD_ARM_PRICE`` (docs/walking.md, Initial guess);
 ``held-price=P`` holds them at P instead; ``held-at-config-price=DOF,...`` names the left
 arm DOF the held solve leaves at the config's price instead of
 ``walk.HELD_AT_CONFIG_PRICE`` (``held-at-config-price=``, none: the previous version;
-docs/walking.md, Speed);
+docs/walking.md, Speed); ``held-warm`` starts the held solve as a warm start
+(``walk.run(held_warm=True)``, the library build's ``held-warm`` start; docs/walking.md,
+Results);
 ``kinematic-scales`` builds a library start's NLP scaled from the task's kinematic guess, as a
 sweep's point is (``predyn.studies.point``), without the entry's multipliers: the same
 optimum as the entry's NLP (the objective's weights come from the pattern), other scales
@@ -250,7 +252,7 @@ PROBES = ("degenerate-hessian", "stretched-multipliers", "fine-multipliers", "fr
           "distal-stiffness", "expand", "casadi-jacobian", "unheld-arms", "held-at-own-price",
           "kinematic-scales", "in-order-rows", "pivot-only-rows", "released-coarse",
           "exact-smoothing", "gauss-newton-objective", "tau-prox", "pattern-scales",
-          "coarse-tolerance", "held-price", "held-at-config-price")
+          "coarse-tolerance", "held-price", "held-at-config-price", "held-warm")
 #: ``distal-stiffness``'s DOF: the nearly flat directions of the reduced Hessian at the
 #: library entry (``scripts/curvature_walk.py --at library``): forearm, wrist and head,
 #: which have damping only
@@ -386,11 +388,21 @@ def apply_probe(probe: str | None, solver_cls, gait_library,  # noqa: ANN001
     elif name == "unheld-arms":
         from predyn.tasks.walk import run as walk_run
 
-        def unheld(pred, guess, out, log, release=True):  # noqa: ANN001, ANN202
+        def unheld(pred, guess, out, log, release=True, warm=False):  # noqa: ANN001, ANN202
             # the walk solved from the guess directly, as before solve_arms_held_first
             return pred.study.solve(walk_run.ground_start(pred, guess), keep_failed=out)
 
         walk_run.solve_arms_held_first = unheld  # (solve_from looks it up when it runs)
+    elif name == "held-warm":
+        from predyn.tasks.walk import run as walk_run
+
+        held_first = walk_run.solve_arms_held_first
+
+        def held_warm(pred, guess, out, log, release=True, warm=False):  # noqa: ANN001, ANN202
+            # the held solve warm from the sagittal stage (or any guess: the pattern's too)
+            return held_first(pred, guess, out, log, release=release, warm=True)
+
+        walk_run.solve_arms_held_first = held_warm
     elif name == "pattern-scales":
         from predyn.tasks.walk import run as walk_run
 

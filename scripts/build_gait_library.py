@@ -6,6 +6,10 @@
 Each entry is the best solution found of its config's problem among its starts (``GAITS``):
 
 - ``cold``: ``predyn predict CONFIG --cold`` (the config's own start, without the library);
+- ``held-warm``: as ``cold``, the held 55-DOF solve warm from the sagittal stage's motion
+  (``walk.run(held_warm=True)``): a route to a lower optimum than ``cold``'s on the 1.3 m/s
+  walk (0.15837 against 0.15948 s; docs/walking.md, Results), not robust enough for every
+  walk's own cold start (walk_fast's held solve had not converged after 176 iterations);
 - ``library``: the config solved warm from the library's current entry, if there is one;
 - ``arms-down``: from the best of those (or the current entry), the same problem with the
   arms held down (declared ranges: shoulder abduction -10..30 deg, elbow flexion 0..60 deg)
@@ -70,11 +74,12 @@ from predyn.tasks.walk.run import STAIR_FIRST_RISE
 
 ROOT = Path(__file__).resolve().parents[1]
 #: every start this script knows (see the docstring)
-STARTS = ("cold", "library", "arms-down", "arms-hanging", "pelvis-held", "via-stride",
+STARTS = ("cold", "held-warm", "library", "arms-down", "arms-hanging", "pelvis-held", "via-stride",
           "level-first", "from")
 #: library name -> (config it is solved from, its starts in order; see the docstring)
 GAITS = {"human55_walk_1.3": (ROOT / "configs" / "walk.yaml",
-                              ("cold", "library", "pelvis-held", "arms-down", "via-stride")),
+                              ("cold", "held-warm", "library", "pelvis-held", "arms-down",
+                               "via-stride")),
          # fast walking: from the 1.3 m/s walk (``--from`` its walk_fast folder the first
          # time), so that walk_fast and the tasks near it start from a gait of their speed
          "human55_walk_1.6": (ROOT / "configs" / "walk_fast.yaml",
@@ -269,9 +274,9 @@ def main(argv: list[str] | None = None) -> int:
             for start in chosen:
                 t0 = time.perf_counter()
                 out = Path(tmp) / start
-                if start == "cold":
-                    record(start, walk.run(config.config(), out,
-                                           log=sys.stdout, cold=True),
+                if start in ("cold", "held-warm"):
+                    record(start, walk.run(config.config(), out, log=sys.stdout, cold=True,
+                                           held_warm=start == "held-warm"),
                            out, t0)
                 elif start == "library" and (dest / "solution.npz").is_file():
                     record(start, warm(config, Solution.load(dest), out), out, t0)

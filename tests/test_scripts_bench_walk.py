@@ -126,6 +126,21 @@ def test_the_held_price_probes_set_the_price_and_which_dof_keep_the_config_s(
     assert weights["left_shoulder_rotation"] == 600.0
 
 
+def test_the_held_warm_probe_starts_every_held_solve_warm(monkeypatch) -> None:
+    """--probe held-warm: solve_arms_held_first is asked for a warm held solve whatever the
+    cold path passes (the library build's held-warm start, as a bench run)."""
+    from predyn.tasks.walk import run as walk_run
+
+    seen: list[tuple[bool, bool]] = []
+    monkeypatch.setattr(walk_run, "solve_arms_held_first",  # restored afterwards
+                        lambda pred, guess, out, log, release=True, warm=False:
+                        seen.append((release, warm)) or "step")
+    _bench().apply_probe("held-warm", None, None, 0.5)
+    assert walk_run.solve_arms_held_first("pred", "guess", None, None, release=False) == "step"
+    assert walk_run.solve_arms_held_first("pred", "guess", None, None, warm=False) == "step"
+    assert seen == [(False, True), (True, True)]
+
+
 def test_the_released_coarse_probe_releases_the_arms_on_the_coarse_mesh_too(
         monkeypatch) -> None:
     """--probe released-coarse: a refinement's coarse mesh is no longer ended at its held

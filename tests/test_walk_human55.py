@@ -260,10 +260,10 @@ def test_a_walk_not_started_from_its_own_gait_holds_its_arms_first(
     mesh of a refinement the held solve is the end (the fine mesh releases the arms)."""
     from predyn.tasks.walk import library as gait_library
 
-    reached: list[tuple[str, bool]] = []
+    reached: list[tuple[str, bool, bool]] = []
 
-    def held(pred, guess, out, log, release=True):  # noqa: ANN001, ANN202
-        reached.append((pred.study.name, release))
+    def held(pred, guess, out, log, release=True, warm=False):  # noqa: ANN001, ANN202
+        reached.append((pred.study.name, release, warm))
         raise _Held
 
     monkeypatch.setattr(walk, "solve_arms_held_first", held)
@@ -274,10 +274,14 @@ def test_a_walk_not_started_from_its_own_gait_holds_its_arms_first(
                                  "first_nodes": first_nodes}
     pred = walk.build(load_config(write_config(tmp_path, data, "p.yaml")), None, log=None)
     assert gait_library.nearest(pred) is None or cold  # 0.9 m/s: no entry matches
-    with pytest.raises(_Held):
-        walk.run(pred.config, tmp_path / "out", log=None, cold=cold, plots=False)
-    # (the stage converged)
-    assert reached == [("55-DOF model from the sagittal stage", first_nodes is None)]
+    for held_warm in (False, True):
+        with pytest.raises(_Held):
+            walk.run(pred.config, tmp_path / "out", log=None, cold=cold, plots=False,
+                     held_warm=held_warm)
+    # (the stage converged; its motion starts the held solve warm only when asked)
+    release = first_nodes is None
+    assert reached == [("55-DOF model from the sagittal stage", release, False),
+                       ("55-DOF model from the sagittal stage", release, True)]
 
 
 def test_a_walk_ended_at_its_held_solve_is_reported_as_the_held_nlp(
@@ -292,7 +296,7 @@ def test_a_walk_ended_at_its_held_solve_is_reported_as_the_held_nlp(
     reported: list[dict] = []
     for held in (True, False):
         summary = {walk.ARMS_HELD_KEY: True} if held else {}
-        monkeypatch.setattr(walk, "solve_from", lambda *a, s=summary: SimpleNamespace(
+        monkeypatch.setattr(walk, "solve_from", lambda *a, s=summary, **k: SimpleNamespace(
             summary=dict(s)))
         monkeypatch.setattr(walk, "postprocess", lambda pred, step, out, t0, plots: (
             reported.append(pred.config.joint_weights()) or (step, None)))
@@ -328,6 +332,41 @@ def test_the_held_solve_ends_a_walk_that_does_not_release_its_arms(
     assert solved == ["held", "held", "walk"]
     assert walk.ARMS_HELD_KEY not in released.summary
     assert released.summary["earlier_solves"][-1]["stage"] == "the arms held"
+
+
+def test_the_held_solve_starts_warm_only_when_asked(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``solve_arms_held_first(warm=True)`` (``run(held_warm=True)`` from the sagittal stage):
+    the held solve as a warm start; by default from IPOPT's own start, as the walk's own
+    solve after it is a warm start either way."""
+    from types import SimpleNamespace
+
+    calls: list[tuple[str, bool]] = []
+
+    def study(name: str) -> SimpleNamespace:
+        def solve(guess, warm_start=False, **kw):  # noqa: ANN001, ANN202
+            calls.append((name, warm_start))
+            return SimpleNamespace(converged=True, summary={}, status="Solve_Succeeded",
+                                   iterations=3, solve_time_s=1.0, objective=0.1,
+                                   resampled_guess=lambda t: "held motion")
+        return SimpleNamespace(solve=solve)
+
+    monkeypatch.setattr(walk, "arms_held_prediction",
+                        lambda pred, out, log: SimpleNamespace(study=study("held")))
+    monkeypatch.setattr(walk, "ground_start", lambda pred, guess: guess)
+    pred = SimpleNamespace(study=study("walk"), horizon_time=0.5)
+    walk.solve_arms_held_first(pred, "guess", None, None)
+    walk.solve_arms_held_first(pred, "guess", None, None, warm=True)
+    assert calls == [("held", False), ("walk", True), ("held", True), ("walk", True)]
+    # solve_from hands its solved_guess on as warm
+    seen: list[bool] = []
+    monkeypatch.setattr(walk, "solve_arms_held_first",
+                        lambda *a, warm=False, **k: seen.append(warm))
+    skeleton = SimpleNamespace(dof_names=list(walk.ARMS_HELD))
+    flat = SimpleNamespace(config=SimpleNamespace(ground=SimpleNamespace(kind="flat")),
+                           skeleton=skeleton)
+    walk.solve_from(flat, "guess", None, None)
+    walk.solve_from(flat, "guess", None, None, solved_guess=True)
+    assert seen == [False, True]
 
 
 def test_arm_clearance_on_a_model_without_arms_is_an_error(tmp_path: Path) -> None:
@@ -406,25 +445,26 @@ def test_shipped_config_converges(tmp_path: Path) -> None:
 
     result = compare_folder(tmp_path / "out", figure=False)
     f = {x["name"]: x["value"] for x in result["features"] if x["available"]}
-    # 26/33 since the objective's weights come from the kinematic pattern (27 at the
-    # previous entry, an optimum of the NLP weighted by its start's scales; 24 with the arms
-    # priced 1000 per DOF, 25 with the arms held back; docs/walking.md, Results)
-    assert result["summary"]["features_within_2sd"] >= 26
-    # 57.0 deg at 24 intervals with the separation imposed last (50.8 at 12 with the lateral
-    # rows, 44.7 with the power cost alone), in the issue's band of 50-70 deg, normal 59 +- 6
+    # 28/33 at the entry from the held solve warm from the sagittal stage (26 at the
+    # previous one, the cold walk's optimum, 0.7 % higher; 24 with the arms priced 1000 per
+    # DOF, 25 with the arms held back; docs/walking.md, Results)
+    assert result["summary"]["features_within_2sd"] >= 28
+    # 55.9 deg (57.0 at the previous entry, 50.8 at 12 intervals with the lateral rows, 44.7
+    # with the power cost alone), in the issue's band of 50-70 deg, normal 59 +- 6
     assert 50.0 <= f["knee_swing_peak"] <= 70.0
     assert 66.0 <= f["knee_swing_peak_timing"] <= 78.0
     assert f["knee_terminal_swing_min"] < 10.0
-    # the ankle pushes off since the toe joint's own spring (+5.9 deg before, normal -20)
+    # the ankle pushes off since the toe joint's own spring (-14.0 deg; +5.9 before the
+    # spring, normal -20)
     assert f["ankle_pushoff_plantarflexion"] <= -10.0
     # arm_clearance: true keeps elbows and wrists out of the trunk (the smooth minimum at
     # the collocation points; the summary samples a finer grid)
     assert s["arm_clearance_min"] >= 0.95
     # the arms hang and swing in antiphase with the legs since they are priced as actuators
-    # (shoulder arc 36 deg, abduction <= 19, elbow <= 10; held behind the back before: 8 deg)
+    # (shoulder arc 38 deg, abduction <= 11, elbow <= 15; held behind the back before: 8 deg)
     assert f["shoulder_abduction_max"] <= 25.0 and f["elbow_flexion_max"] <= 60.0
     assert 10.0 <= f["shoulder_flexion_arc"] <= 45.0 and f["arm_leg_antiphase_r"] < 0.0
-    # the step's width within the issue's band (0.084 m, normal 0.10 +- 0.03; 0.132 on the
+    # the step's width within the issue's band (0.091 m, normal 0.10 +- 0.03; 0.132 on the
     # lateral rows' floor at 12 intervals, 0.19 at 24; docs/walking.md, Mesh study), and the
     # feet at least 5 cm apart in single support, as the rows keep them at the nodes
     assert 0.05 <= f["step_width"] <= 0.16
@@ -436,17 +476,18 @@ def test_shipped_config_converges(tmp_path: Path) -> None:
     assert 0.6 <= f["vgrf_valley"] <= 0.9
     assert f["knee_moment_zigzag"] <= 0.2
     assert f["knee_moment_peak"] <= 0.6  # 0.50 N m/kg (normal 0.37 +- 0.23; 0.83 before)
-    # known flaw, measured: the pelvis tilts through 9.6 deg (normal 4.6 +- 1.2; 9.8 at the
-    # previous entry, 3.5 priced 1000 per DOF; docs/walking.md, Results)
-    assert f["pelvic_tilt_range"] <= 11.0
-    assert f["pelvic_obliquity_range"] <= 13.0  # 12.8 deg, just past 2 SD (12.6 before)
-    # 47 deg (2 SD: 20; 39 at the previous entry on 12 intervals, 45 at 48 intervals)
-    assert f["pelvic_rotation_range"] <= 50.0
+    # the pelvis tilts through 5.3 deg, within 2 SD of 4.6 +- 1.2 (9.6 at the previous
+    # entry, 3.5 priced 1000 per DOF; docs/walking.md, Results)
+    assert f["pelvic_tilt_range"] <= 7.0
+    # known flaws, measured: it rolls 15.0 deg (2 SD: 12.6; 12.8 at the previous entry)
+    assert f["pelvic_obliquity_range"] <= 16.0
+    # and turns 49 deg (2 SD: 20; 47 at the previous entry, 45 at 48 intervals)
+    assert f["pelvic_rotation_range"] <= 51.0
     r = result["summary"]["curve_r"][result["summary"]["primary_set"]]
-    # 0.95 / 0.98 / 0.89 / 0.99; the ankle under the issue's 0.90 (0.90 at the previous
-    # entry on 12 intervals, 0.89 at 36 and 48 intervals too: docs/walking.md, Mesh study)
-    assert r["vgrf_bw"] >= 0.95 and r["hip_flexion"] >= 0.94 and r["knee_flexion"] >= 0.95
-    assert r["ankle_dorsiflexion"] >= 0.88
+    # 0.99 / 0.99 / 0.91 / 0.99, the ankle over the issue's 0.90 (0.95 / 0.98 / 0.89 / 0.99
+    # at the previous entry: docs/walking.md, Results)
+    assert r["vgrf_bw"] >= 0.95 and r["hip_flexion"] >= 0.97 and r["knee_flexion"] >= 0.97
+    assert r["ankle_dorsiflexion"] >= 0.90
 
 
 def test_the_shipped_stair_starts_from_its_entry_and_clears_the_nosings(tmp_path: Path) -> None:

@@ -638,7 +638,8 @@ def foot_outlines(pred: WalkPrediction) -> dict[str, np.ndarray]:
 
 
 def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
-        cold: bool = False, plots: bool = True, release_arms: bool = True) -> Solution:
+        cold: bool = False, plots: bool = True, release_arms: bool = True,
+        held_warm: bool = False) -> Solution:
     """Build, solve, post-process and write ``out``; return the step's solution.
 
     ``cold``: ignore the gait library (``initial_guess: library`` starts as ``sagittal``).
@@ -647,7 +648,10 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
     ends a walk whose arms are held first (:func:`solve_arms_held_first`) at its held solve
     (a refinement's coarse mesh, when :data:`ARMS_RELEASED_ON_FINE_MESH`). A config with
     ``transcription.first_nodes`` starts from a matching library entry on its own mesh, and
-    refines from the coarse mesh (:func:`refine`) only without one.
+    refines from the coarse mesh (:func:`refine`) only without one. ``held_warm``: a 55-DOF
+    walk started from the sagittal stage solves its held solve as a warm start from it
+    (:func:`solve_arms_held_first`'s ``warm``): a route to other optima, which
+    ``scripts/build_gait_library.py`` tries (its ``held-warm`` start).
     """
     t0 = time.perf_counter()
     first_nodes = cfg.transcription.first_nodes  # (below nodes: the schema checks it)
@@ -670,7 +674,8 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
         coarse = on_mesh(separation_deferred(cfg), first_nodes,
                          max(cfg.solver.tolerance, COARSE_TOLERANCE))
         return refine(cfg, run(coarse, Path(out) / COARSE_DIR, log=log, cold=True,
-                               plots=False, release_arms=not ARMS_RELEASED_ON_FINE_MESH),
+                               plots=False, release_arms=not ARMS_RELEASED_ON_FINE_MESH,
+                               held_warm=held_warm),
                       out, log, t0, cold, plots)
     guess = kinematic_guess(pred)
     if start == "sagittal":
@@ -692,7 +697,8 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
         elif log is not None:
             print("[stage] sagittal stage did not converge; starting from the pattern",
                   file=log)
-    step = solve_from(pred, guess, out, log, release_arms)
+    step = solve_from(pred, guess, out, log, release_arms,
+                      solved_guess=held_warm and start == "sagittal" and first.converged)
     if start == "sagittal":
         step = with_earlier(step, first, "sagittal stage")
     # a walk ended at its held solve is reported as the NLP it was solved in (its measure's
@@ -938,7 +944,8 @@ ARMS_HELD_KEY = "arms_held"
 
 
 def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001
-                          log: TextIO | None, release: bool = True) -> Solution:
+                          log: TextIO | None, release: bool = True,
+                          warm: bool = False) -> Solution:
     """The walk from a guess that is not a solved gait of its task (the sagittal stage's
     motion, the arms at rest): solved first with the arms held hanging (:data:`ARMS_HELD`,
     declared ranges) and priced dear (:data:`HELD_ARM_PRICE`), then, warm from that, as the
@@ -953,12 +960,21 @@ def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa
     then solved from the guess directly. ``release`` False returns the held solve itself
     (its summary's :data:`ARMS_HELD_KEY` true): a start for another mesh, which releases
     the arms there.
+
+    ``warm``: the guess is a solved gait (the sagittal stage's), and the held solve starts
+    from it as a warm start does (``Study.solve(warm_start=True)``: mu = 1e-6, the unknowns
+    kept near the bounds the guess has them at) instead of from mu = 0.1, which first pushes
+    the solved motion away from its bounds. Measured (docs/walking.md, Results): on
+    ``configs/walk.yaml`` it ends at a lower optimum, 0.15837 s against 0.15948 (at 1.4 m/s
+    0.17149 against 0.17496), 28/33 features within 2 SD against 26, in about the same time;
+    on ``walk_fast.yaml`` the held solve had not converged after 176 iterations. So it is
+    not the default: the library build tries it (``run(held_warm=True)``).
     """
     held = arms_held_prediction(pred, out, log)
     if log is not None:
         print("[stage] the arms held hanging first (declared ranges), then released"
               + ("" if release else " on the next mesh"), file=log)
-    first = held.study.solve(ground_start(held, guess))
+    first = held.study.solve(ground_start(held, guess), warm_start=warm)
     if not first.converged:
         if log is not None:
             print("[stage] the held solve did not converge; solving with the arms free",
@@ -973,7 +989,8 @@ def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa
 
 
 def solve_from(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001 - GuessProvider
-               log: TextIO | None, release_arms: bool = True) -> Solution:
+               log: TextIO | None, release_arms: bool = True,
+               solved_guess: bool = False) -> Solution:
     """Solve the walk from a level-ground guess that is not a solved gait of the task (the
     pattern or a sagittal stage's motion); a stair by continuation in its rise.
 
@@ -981,11 +998,13 @@ def solve_from(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001 - 
     locally infeasible (676 iterations), while a 0.03 m stair solves from it and the 0.17 m
     stair from that (130 + 153 iterations). The first stage is the same walk on a stair of
     :data:`STAIR_FIRST_RISE`. A model with human55's arms, on other ground than a stair, is
-    solved by :func:`solve_arms_held_first` (``release_arms``: its ``release``).
+    solved by :func:`solve_arms_held_first` (``release_arms``: its ``release``;
+    ``solved_guess``, the guess a solved gait's motion: its ``warm``).
     """
     g = pred.config.ground
     if g.kind != "stairs" and set(ARMS_HELD) <= set(pred.skeleton.dof_names):
-        return solve_arms_held_first(pred, guess, out, log, release=release_arms)
+        return solve_arms_held_first(pred, guess, out, log, release=release_arms,
+                                     warm=solved_guess)
     if g.kind == "stairs" and g.rise > STAIR_FIRST_RISE:
         low = pred.config.model_copy(update={"ground": g.model_copy(
             update={"rise": STAIR_FIRST_RISE})})
