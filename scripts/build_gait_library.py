@@ -85,7 +85,10 @@ GAITS = {"human55_walk_1.3": (ROOT / "configs" / "walk.yaml",
          "human55_walk_1.6": (ROOT / "configs" / "walk_fast.yaml",
                               ("library", "pelvis-held", "arms-down")),
          "human55_stair_0.17": (ROOT / "configs" / "stair_step.yaml",
-                                ("level-first", "library"))}
+                                ("level-first", "library")),
+         # the +5 deg ramp: from the level entry (``--from`` the walk_slope folder `predyn
+         # predict` made from it the first time), which it took 193 iterations to leave
+         "human55_slope_5": (ROOT / "configs" / "walk_slope.yaml", ("library",))}
 #: the declared arm ranges of the arms-down continuation (deg; each applies to both sides)
 ARMS_DOWN = {"left_shoulder_abduction": [-10.0, 30.0], "left_elbow_flexion": [0.0, 60.0]}
 #: the arms-hanging continuation's: arms-down's with the shoulder's flexion too (arms-down

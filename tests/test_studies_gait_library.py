@@ -94,18 +94,20 @@ def test_a_stair_starts_only_from_a_stair_of_a_near_rise(library) -> None:
 
 def test_the_shipped_configs_find_their_shipped_entries() -> None:
     """The README walk starts from the level entry, the fast walk from the fast entry, the
-    stair config from the stair entry, and the slope from the level one (a start only:
-    another ground); a task between the two speeds from the nearer."""
+    stair config from the stair entry, the +5 deg ramp from its own entry, and the -5 deg
+    ramp from the level one (a start only: another ground, 10 deg from the ramp's entry); a
+    task between the two speeds from the nearer."""
     root = Path(__file__).resolve().parents[1] / "configs"
     found = {}
-    for name in ("walk", "walk_fast", "stair_step", "walk_slope"):
+    for name in ("walk", "walk_fast", "stair_step", "walk_slope", "walk_slope_down"):
         pred = walk.build(load_config(root / f"{name}.yaml"), None, log=None)
         gait = gait_library.nearest(pred)
         found[name] = (gait.folder.name, gait.same_nlp(pred))
     assert found == {"walk": ("human55_walk_1.3", True),
                      "walk_fast": ("human55_walk_1.6", True),
                      "stair_step": ("human55_stair_0.17", True),
-                     "walk_slope": ("human55_walk_1.3", False)}
+                     "walk_slope": ("human55_slope_5", True),
+                     "walk_slope_down": ("human55_walk_1.3", False)}
     data = config_data(root / "walk.yaml")
     data["model"] = str(root.parent / "models" / "human55.urdf")
     for speed, entry in ((1.4, "human55_walk_1.3"), (1.55, "human55_walk_1.6")):
