@@ -141,6 +141,7 @@ sys.path.insert(0, str(ROOT))
 import yaml  # noqa: E402
 
 from predyn.config.loader import CONFIG_COPY, write_config_copy  # noqa: E402
+from predyn.config.overrides import parse_assignment  # noqa: E402
 
 STARTS = ("cold", "library", "multipliers", "+mult", "-mult", "suite")
 #: ``--starts suite``: (label, speed in m/s or None for the config's, config keys) of each
@@ -624,11 +625,11 @@ def assignments(items: list[str], option: str, dotted: bool,
     ``dotted``; a usage error naming ``option`` otherwise."""
     out: dict[str, object] = {}
     for item in items:
-        key, eq, value = item.partition("=")
-        if not eq or not key or (dotted and "." not in key):
+        parsed = parse_assignment(item)
+        if parsed is None or (dotted and "." not in parsed[0]):
             ap.error(f"{option}: expected {'section.key' if dotted else 'NAME'}=VALUE, got "
                      f"{item!r}")
-        out[key] = yaml.safe_load(value)
+        out[parsed[0]] = parsed[1]
     return out
 
 

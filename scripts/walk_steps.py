@@ -52,10 +52,9 @@ sys.path.insert(0, str(ROOT))
 
 import casadi as ca  # noqa: E402
 import numpy as np  # noqa: E402
-import yaml  # noqa: E402
 
 from predyn.config.loader import CONFIG_COPY, config_from_data, read_yaml  # noqa: E402
-from predyn.config.overrides import apply_overrides  # noqa: E402
+from predyn.config.overrides import apply_overrides, parse_assignment  # noqa: E402
 from predyn.errors import ConfigError  # noqa: E402
 from predyn.solution import Solution  # noqa: E402
 from predyn.solve import ipopt  # noqa: E402
@@ -105,7 +104,7 @@ class RowLimits:
     (exactly) and of the inequality rows (their linear model, and the row itself)."""
 
     def __init__(self, nlp, names: dict[str, list[str]] | None = None) -> None:  # noqa: ANN001
-        self.nlp, self.dof_names = nlp, names or {"dof": []}
+        self.nlp, self.unknown_names = nlp, names or {"dof": []}  # (:func:`label`'s)
         self.lbx, self.ubx = np.asarray(nlp.lbx, float), np.asarray(nlp.ubx, float)
         self.rows = np.flatnonzero(np.asarray(nlp.lbg) != np.asarray(nlp.ubg))
         self.lower, self.upper = np.asarray(nlp.lbg)[self.rows], np.asarray(nlp.ubg)[self.rows]
@@ -124,7 +123,7 @@ class RowLimits:
         same), a row as ``group[i]``."""
         if count <= 0:
             return []
-        found = [(left, left, f"{label(self.nlp, i, self.dof_names)}"
+        found = [(left, left, f"{label(self.nlp, i, self.unknown_names)}"
                   f"{' (lower)' if sign > 0 else ' (upper)'}")
                  for left, i, sign in _fractions_left(x0, x1, self.lbx, self.ubx)]
         if self.jacobian is not None:
@@ -194,10 +193,10 @@ def main(argv: list[str] | None = None) -> int:
         holds[parsed[0]] = parsed[1]
     sets = {}
     for item in args.set:
-        key, eq, value = item.partition("=")
-        if not eq or not key.strip():
+        parsed = parse_assignment(item)
+        if parsed is None:
             ap.error(f"--set: expected KEY=VALUE, got {item!r}")
-        sets[key.strip()] = yaml.safe_load(value)
+        sets[parsed[0]] = parsed[1]
     out = args.run / "steps"
     ipopt_log = args.run / "steps_ipopt.txt"
     coarse = Solution.load(coarse_dir)

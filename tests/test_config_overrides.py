@@ -30,3 +30,12 @@ def test_parse_vary_lists_and_ranges():
     for bad in ("speed", "speed=", "speed=1:2", "speed=1:2:x", "speed=1:2:0"):
         with pytest.raises(InputError):
             parse_vary(bad)
+
+
+def test_an_assignment_is_read_as_yaml() -> None:
+    from predyn.config.overrides import parse_assignment
+
+    assert parse_assignment(" solver.ipopt.mu_init = 1.0e-4") == ("solver.ipopt.mu_init", 1.0e-4)
+    assert parse_assignment("arm_clearance=false") == ("arm_clearance", False)
+    assert parse_assignment("x=1e-4") == ("x", "1e-4")  # (YAML's float needs its point)
+    assert parse_assignment("arm_clearance") is None and parse_assignment("=1") is None

@@ -357,7 +357,7 @@ def test_the_held_solve_starts_warm_only_when_asked(monkeypatch: pytest.MonkeyPa
     walk.solve_arms_held_first(pred, "guess", None, None)
     walk.solve_arms_held_first(pred, "guess", None, None, warm=True)
     assert calls == [("held", False), ("walk", True), ("held", True), ("walk", True)]
-    # solve_from hands its solved_guess on as warm
+    # solve_from hands its held_warm on as warm
     seen: list[bool] = []
     monkeypatch.setattr(walk, "solve_arms_held_first",
                         lambda *a, warm=False, **k: seen.append(warm))
@@ -365,7 +365,7 @@ def test_the_held_solve_starts_warm_only_when_asked(monkeypatch: pytest.MonkeyPa
     flat = SimpleNamespace(config=SimpleNamespace(ground=SimpleNamespace(kind="flat")),
                            skeleton=skeleton)
     walk.solve_from(flat, "guess", None, None)
-    walk.solve_from(flat, "guess", None, None, solved_guess=True)
+    walk.solve_from(flat, "guess", None, None, held_warm=True)
     assert seen == [False, True]
 
 

@@ -63,6 +63,16 @@ def apply_overrides(data: dict[str, Any], overrides: dict[str, Any],
     return data
 
 
+def parse_assignment(item: str) -> tuple[str, Any] | None:
+    """``KEY=VALUE`` (a script's ``--set``) as (KEY, VALUE read as YAML, where a float needs
+    its point: ``1e-4`` is the string, ``1.0e-4`` the number), None when it is not of that
+    form."""
+    key, eq, value = item.partition("=")
+    if not eq or not key.strip():
+        return None
+    return key.strip(), yaml.safe_load(value)
+
+
 def parse_values(spec: str, key: str) -> list[Any]:
     """The values of one ``--vary KEY=VALUES``: ``a,b,c`` or ``start:stop:count``."""
     where = f"--vary {key}"

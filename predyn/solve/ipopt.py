@@ -135,14 +135,14 @@ def recording_iterates() -> Iterator[list[RecordedSolve]]:
 
 
 class _Progress(ca.Callback):
-    """IPOPT iteration callback: feeds the progress display and remembers the last iterate."""
+    """IPOPT iteration callback: feeds the progress display and the active recordings
+    (:func:`recording_iterates`)."""
 
     def __init__(self, nlp: NLP, display: Progress | None):
         ca.Callback.__init__(self)
         self.nlp, self.display = nlp, display
         self.nx, self.ng = nlp.x.shape[0], nlp.g.shape[0]
         self.iteration = -1
-        self.last_x = np.asarray(nlp.x0, float).copy()
         self.recorded = [RecordedSolve(nlp) for _ in _RECORDINGS]
         for solves, solve in zip(_RECORDINGS, self.recorded, strict=True):
             solves.append(solve)
@@ -172,12 +172,15 @@ class _Progress(ca.Callback):
 
     def eval(self, arg):
         self.iteration += 1
-        self.last_x = np.asarray(arg[0], float).reshape(-1).copy()
+        # (fresh arrays each iteration: kept as they are by the display and the recordings)
+        x = np.asarray(arg[0], float).reshape(-1).copy()
+        g = np.asarray(arg[2], float).reshape(-1).copy() \
+            if self.recorded or self.display is not None else None
         for solve in self.recorded:
-            solve.x.append(self.last_x.copy())
-            solve.g.append(np.asarray(arg[2], float).reshape(-1).copy())
+            solve.x.append(x)
+            solve.g.append(g)
         if self.display is not None:
-            x, f, g = self.last_x, float(arg[1]), np.asarray(arg[2], float).reshape(-1).copy()
+            f = float(arg[1])
             self.display.update(self.iteration, lambda: self.nlp.measure_value(x, f),
                                 lambda: self.nlp.constraint_violation(g))
         return [1 if STOP.requested else 0]  # nonzero: IPOPT stops after this iteration

@@ -698,7 +698,7 @@ def run(cfg: WalkConfig, out: Path, log: TextIO | None = sys.stdout,
             print("[stage] sagittal stage did not converge; starting from the pattern",
                   file=log)
     step = solve_from(pred, guess, out, log, release_arms,
-                      solved_guess=held_warm and start == "sagittal" and first.converged)
+                      held_warm=held_warm and start == "sagittal" and first.converged)
     if start == "sagittal":
         step = with_earlier(step, first, "sagittal stage")
     # a walk ended at its held solve is reported as the NLP it was solved in (its measure's
@@ -990,7 +990,7 @@ def solve_arms_held_first(pred: WalkPrediction, guess, out: Path | None,  # noqa
 
 def solve_from(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001 - GuessProvider
                log: TextIO | None, release_arms: bool = True,
-               solved_guess: bool = False) -> Solution:
+               held_warm: bool = False) -> Solution:
     """Solve the walk from a level-ground guess that is not a solved gait of the task (the
     pattern or a sagittal stage's motion); a stair by continuation in its rise.
 
@@ -999,12 +999,12 @@ def solve_from(pred: WalkPrediction, guess, out: Path | None,  # noqa: ANN001 - 
     stair from that (130 + 153 iterations). The first stage is the same walk on a stair of
     :data:`STAIR_FIRST_RISE`. A model with human55's arms, on other ground than a stair, is
     solved by :func:`solve_arms_held_first` (``release_arms``: its ``release``;
-    ``solved_guess``, the guess a solved gait's motion: its ``warm``).
+    ``held_warm``, the guess a solved gait's motion: its ``warm``).
     """
     g = pred.config.ground
     if g.kind != "stairs" and set(ARMS_HELD) <= set(pred.skeleton.dof_names):
         return solve_arms_held_first(pred, guess, out, log, release=release_arms,
-                                     warm=solved_guess)
+                                     warm=held_warm)
     if g.kind == "stairs" and g.rise > STAIR_FIRST_RISE:
         low = pred.config.model_copy(update={"ground": g.model_copy(
             update={"rise": STAIR_FIRST_RISE})})
