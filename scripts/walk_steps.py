@@ -185,18 +185,17 @@ def main(argv: list[str] | None = None) -> int:
     if not (args.run / CONFIG_COPY).is_file() or not (coarse_dir / "solution.npz").is_file():
         ap.error(f"{args.run}: expected {CONFIG_COPY} and out/{walk.COARSE_DIR}/solution.npz "
                  "(a refined walk kept by bench_walk.py --keep)")
-    holds = {}
-    for hold in args.hold:
-        parsed = parse_hold(hold)
-        if parsed is None:
-            ap.error(f"--hold: expected DOF=LO,HI in degrees, got {hold!r}")
-        holds[parsed[0]] = parsed[1]
-    sets = {}
-    for item in args.set:
-        parsed = parse_assignment(item)
-        if parsed is None:
-            ap.error(f"--set: expected KEY=VALUE, got {item!r}")
-        sets[parsed[0]] = parsed[1]
+    def pairs(items: list[str], parse, option: str, form: str) -> dict:  # noqa: ANN001
+        out = {}
+        for item in items:
+            parsed = parse(item)
+            if parsed is None:
+                ap.error(f"{option}: expected {form}, got {item!r}")
+            out[parsed[0]] = parsed[1]
+        return out
+
+    holds = pairs(args.hold, parse_hold, "--hold", "DOF=LO,HI in degrees")
+    sets = pairs(args.set, parse_assignment, "--set", "KEY=VALUE")
     out = args.run / "steps"
     ipopt_log = args.run / "steps_ipopt.txt"
     coarse = Solution.load(coarse_dir)
