@@ -11,6 +11,9 @@ Each entry is the best solution found of its config's problem among its starts (
   walk (0.15837 against 0.15948 s; docs/walking.md, Results), not robust enough for every
   walk's own cold start (walk_fast's held solve had not converged after 176 iterations);
 - ``library``: the config solved warm from the library's current entry, if there is one;
+- ``nearest``: the config solved as ``predyn predict CONFIG`` solves it: from the library's
+  nearest entry (the entry itself once it exists; before, the nearest plain step, a
+  stride from its step and mirror image), or the config's own start without a match;
 - ``arms-down``: from the best of those (or the current entry), the same problem with the
   arms held down (declared ranges: shoulder abduction -10..30 deg, elbow flexion 0..60 deg)
   solved warm, then the config's problem (arms free) solved warm from that. The iterates of
@@ -74,8 +77,8 @@ from predyn.tasks.walk.run import STAIR_FIRST_RISE
 
 ROOT = Path(__file__).resolve().parents[1]
 #: every start this script knows (see the docstring)
-STARTS = ("cold", "held-warm", "library", "arms-down", "arms-hanging", "pelvis-held", "via-stride",
-          "level-first", "from")
+STARTS = ("cold", "held-warm", "library", "nearest", "arms-down", "arms-hanging", "pelvis-held",
+          "via-stride", "level-first", "from")
 #: library name -> (config it is solved from, its starts in order; see the docstring)
 GAITS = {"human55_walk_1.3": (ROOT / "configs" / "walk.yaml",
                               ("cold", "held-warm", "library", "pelvis-held", "arms-down",
@@ -88,7 +91,18 @@ GAITS = {"human55_walk_1.3": (ROOT / "configs" / "walk.yaml",
                                 ("level-first", "library")),
          # the +5 deg ramp: from the level entry (``--from`` the walk_slope folder `predyn
          # predict` made from it the first time), which it took 193 iterations to leave
-         "human55_slope_5": (ROOT / "configs" / "walk_slope.yaml", ("library",))}
+         "human55_slope_5": (ROOT / "configs" / "walk_slope.yaml", ("library",)),
+         # the tasks of a condition (loads, a stride, a brace, a weak ankle): each config's own
+         # solve, so that `predyn predict` of the shipped config starts from its optimum (from
+         # the level entry the backpack walk reached a 1.2 % higher one, the braced stride
+         # took 246 iterations; docs/tasks.md); the backpack's first build ``--from`` its walk
+         # from the level entry before this one
+         "human55_backpack_1.3": (ROOT / "configs" / "walk_backpack.yaml", ("nearest",)),
+         "human55_stride_1.3": (ROOT / "configs" / "stride.yaml", ("nearest",)),
+         "human55_stride_brace_1.3": (ROOT / "configs" / "stride_knee_brace.yaml",
+                                      ("nearest",)),
+         "human55_stride_weak_ankle_1.3": (ROOT / "configs" / "stride_weak_ankle.yaml",
+                                           ("nearest",))}
 #: the declared arm ranges of the arms-down continuation (deg; each applies to both sides)
 ARMS_DOWN = {"left_shoulder_abduction": [-10.0, 30.0], "left_elbow_flexion": [0.0, 60.0]}
 #: the arms-hanging continuation's: arms-down's with the shoulder's flexion too (arms-down
@@ -125,7 +139,8 @@ class ConfigFile:
 def warm(config: ConfigFile, start: Solution, out: Path, joint_ranges: dict | None = None,
          ground: dict | None = None, first_step: bool = False):
     """The config (with other joint ranges or ground if given) solved warm from ``start``
-    (stretched to the step time; ``first_step``: its first step as it is, a stride's)."""
+    (stretched to the step's or stride's time; ``first_step``: its first step as it is, a
+    stride's)."""
     data = config.data()
     if joint_ranges is not None:
         data["joint_ranges"] = joint_ranges
@@ -133,7 +148,7 @@ def warm(config: ConfigFile, start: Solution, out: Path, joint_ranges: dict | No
         data["ground"] = ground
     cfg = config.config(data)
     pred = walk.build(cfg, out, log=sys.stdout)
-    guess = start.sample if first_step else start.resampled_guess(pred.step_time)
+    guess = start.sample if first_step else start.resampled_guess(pred.horizon_time)
     # a start on the config's very ground keeps it (a stair placed again under the start's
     # feet lies a few mm elsewhere: then the polish's NLP is not the one `predyn predict`
     # builds from the entry, which keeps the entry's stair, and it does not start at once)
@@ -147,7 +162,8 @@ def warm(config: ConfigFile, start: Solution, out: Path, joint_ranges: dict | No
 def level_first(config: ConfigFile, out: Path):
     """The stair of ``config`` climbed from the library's level gait (see the docstring)."""
     rise = float(config.data()["ground"]["rise"])
-    level = next(g for g in entries(LIBRARY) if g.ground.get("kind", "flat") == "flat")
+    level = next(g for g in entries(LIBRARY)
+                 if g.ground.get("kind", "flat") == "flat" and not g.condition)
     step = level.solution
     for stage, ground in (("level", {"kind": "flat"}),
                           ("low", {"kind": "stairs", "rise": STAIR_FIRST_RISE}),
@@ -281,6 +297,8 @@ def main(argv: list[str] | None = None) -> int:
                     record(start, walk.run(config.config(), out, log=sys.stdout, cold=True,
                                            held_warm=start == "held-warm"),
                            out, t0)
+                elif start == "nearest":
+                    record(start, walk.run(config.config(), out, log=sys.stdout), out, t0)
                 elif start == "library" and (dest / "solution.npz").is_file():
                     record(start, warm(config, Solution.load(dest), out), out, t0)
                 elif start == "from" and args.source is not None:

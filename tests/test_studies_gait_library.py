@@ -95,11 +95,13 @@ def test_a_stair_starts_only_from_a_stair_of_a_near_rise(library) -> None:
 def test_the_shipped_configs_find_their_shipped_entries() -> None:
     """The README walk starts from the level entry, the fast walk from the fast entry, the
     stair config from the stair entry, the +5 deg ramp from its own entry, and the -5 deg
-    ramp from the level one (a start only: another ground, 10 deg from the ramp's entry); a
-    task between the two speeds from the nearer."""
+    ramp from the level one (a start only: another ground, 10 deg from the ramp's entry); the
+    backpack walk and the three strides from their own entries (of their conditions), each
+    the same NLP; a task between the two speeds from the nearer."""
     root = Path(__file__).resolve().parents[1] / "configs"
     found = {}
-    for name in ("walk", "walk_fast", "stair_step", "walk_slope", "walk_slope_down"):
+    for name in ("walk", "walk_fast", "stair_step", "walk_slope", "walk_slope_down",
+                 "walk_backpack", "stride", "stride_knee_brace", "stride_weak_ankle"):
         pred = walk.build(load_config(root / f"{name}.yaml"), None, log=None)
         gait = gait_library.nearest(pred)
         found[name] = (gait.folder.name, gait.same_nlp(pred))
@@ -107,7 +109,11 @@ def test_the_shipped_configs_find_their_shipped_entries() -> None:
                      "walk_fast": ("human55_walk_1.6", True),
                      "stair_step": ("human55_stair_0.17", True),
                      "walk_slope": ("human55_slope_5", True),
-                     "walk_slope_down": ("human55_walk_1.3", False)}
+                     "walk_slope_down": ("human55_walk_1.3", False),
+                     "walk_backpack": ("human55_backpack_1.3", True),
+                     "stride": ("human55_stride_1.3", True),
+                     "stride_knee_brace": ("human55_stride_brace_1.3", True),
+                     "stride_weak_ankle": ("human55_stride_weak_ankle_1.3", True)}
     data = config_data(root / "walk.yaml")
     data["model"] = str(root.parent / "models" / "human55.urdf")
     for speed, entry in ((1.4, "human55_walk_1.3"), (1.55, "human55_walk_1.6")):
@@ -170,3 +176,74 @@ def test_a_walk_whose_measure_is_named_by_its_kind_records_no_joint_weights(
     step = walk.run(cfg, tmp_path / "out", log=None, cold=True, plots=False)
     assert step.converged, step.status
     assert step.summary["joint_weights"] == {}
+
+
+def _conditioned_copy(entry_folder: Path, dest: Path, condition: dict) -> None:
+    """A copy of a library entry whose summary records ``condition``."""
+    from predyn.solution import Solution
+
+    entry = Solution.load(entry_folder)
+    entry.summary["condition"] = condition
+    entry.save(dest)
+
+
+def test_a_config_s_condition_is_what_it_declares_beyond_its_numbers(tmp_path: Path) -> None:
+    """A plain step declares nothing; loads, joint ranges, a stride and a stride's torque
+    capacities are recorded, as JSON values that compare equal once written and read."""
+    import json
+
+    plain = load_config(_config(tmp_path, "plain"))
+    assert plain.condition() == {}
+    loads = [{"segment": "torso", "mass": 10, "offset": [0, 0, 0.1]}]
+    loaded = load_config(_config(tmp_path, "loaded", loads=loads,
+                                 joint_ranges={"right_knee_flexion": [0, 20]}))
+    assert loaded.condition() == {
+        "loads": [{"segment": "torso", "mass": 10.0, "offset": [0.0, 0.0, 0.1]}],
+        "joint_ranges": {"right_knee_flexion": [0.0, 20.0]}}
+    assert json.loads(json.dumps(loaded.condition())) == loaded.condition()
+    stride = load_config(_config(tmp_path, "stride", task="stride",
+                                 torque_capacity={"right_ankle_flexion": 0.4}))
+    assert stride.condition() == {"task": "stride",
+                                  "torque_capacity": {"right_ankle_flexion": 0.4}}
+
+
+def test_an_entry_of_a_condition_starts_only_its_condition_and_first(library,
+                                                                     tmp_path: Path) -> None:
+    """An entry solved under a condition (here a carried load) is the start of tasks of that
+    very condition, before a plain step of the same numbers (which sorts after it); it starts
+    no other task: a plain one or another load starts from the plain step."""
+    lib, _ = library
+    (plain,) = gait_library.entries(lib)
+    both = tmp_path / "gaits"
+    shutil.copytree(plain.folder, both / plain.folder.name)
+    load = {"segment": "torso", "mass": 10.0, "offset": [0.0, 0.0, 0.1]}
+    _conditioned_copy(plain.folder, both / "a_loaded_1.3", {"loads": [load]})
+    for name, changes in (("a_loaded_1.3", {"loads": [load]}),
+                          ("a_loaded_1.3", {"loads": [load], "speed": 1.4}),
+                          ("sagittal_1.3", {}),
+                          ("sagittal_1.3", {"loads": [{**load, "mass": 12.0}]})):
+        pred = walk.build(load_config(_config(tmp_path, "t", **changes)), tmp_path / "o",
+                          log=None)
+        assert gait_library.nearest(pred, both).folder.name == name, changes
+
+
+def test_a_stride_entry_starts_strides_as_a_stride(library, tmp_path: Path) -> None:
+    """A stride entry is the same NLP as a stride task's (its scales and ground apply), not a
+    step's, and it starts the stride with its own motion over the whole stride time; a
+    plain step entry is a start for a stride only (its step and mirror image)."""
+    lib, _ = library
+    (plain,) = gait_library.entries(lib)
+    _conditioned_copy(plain.folder, tmp_path / "gaits" / "stride_1.3", {"task": "stride"})
+    (entry,) = gait_library.entries(tmp_path / "gaits")
+    assert entry.is_stride and not plain.is_stride
+    stride = walk.build(load_config(_config(tmp_path, "s", task="stride",
+                                            transcription={"nodes": 24})),
+                        tmp_path / "o", log=None)
+    step = walk.build(load_config(_config(tmp_path, "t")), tmp_path / "p", log=None)
+    assert entry.same_nlp(stride) and not entry.same_nlp(step)
+    assert plain.same_nlp(step) and not plain.same_nlp(stride)
+    assert entry.distance(step) is None and plain.distance(stride) is not None
+    # (the entry, a step relabelled here, stretched to the stride's time: its last point
+    # at the stride's end)
+    end = gait_library.library_guess(stride, entry)([stride.horizon_time])["q"][:, 0]
+    assert end == pytest.approx(entry.solution.q[:, -1])

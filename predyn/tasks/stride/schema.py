@@ -35,3 +35,11 @@ class StrideConfig(WalkConfig):
     #: factor (0, 1] on the torque limit of each named actuated DOF
     torque_capacity: dict[str, Annotated[Real, Field(gt=0.0, le=1.0)]] = {}
     transcription: StrideTranscriptionConfig = StrideTranscriptionConfig()
+
+    def condition(self) -> dict[str, object]:
+        """A walk's condition (:meth:`WalkConfig.condition`) and the torque capacities."""
+        out = super().condition()
+        if self.torque_capacity:
+            out["torque_capacity"] = {k: float(v)
+                                      for k, v in sorted(self.torque_capacity.items())}
+        return out

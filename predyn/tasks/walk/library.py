@@ -7,6 +7,11 @@ them; ``scripts/build_gait_library.py`` makes them). A walk whose config says
 ``solver.initial_guess: library`` starts from the nearest entry that matches its task:
 
 - the same DOF (by name), contact points and leading foot;
+- the task's condition (``WalkConfig.condition``: a stride, carried loads, declared joint
+  ranges, a stride's torque capacities), when the entry records one: an entry solved under
+  a condition starts only tasks of that very condition, and is preferred to the plain steps
+  for them; a plain step (no condition) starts any task, a stride from the step and its
+  mirror image;
 - speed within ``MAX_SPEED_GAP`` (m/s), step length within ``MAX_STEP_GAP`` (m), subject
   stature and mass within ``MAX_SUBJECT_RATIO`` of the entry's;
 - the ground (``summary.ground``; flat when the entry does not say): a stair task needs a
@@ -14,10 +19,11 @@ them; ``scripts/build_gait_library.py`` makes them). A walk whose config says
   stair climb to start it (docs/tasks.md); any other task starts from an entry on the same
   kind of ground (a slope within ``MAX_ANGLE_GAP`` deg) or on flat ground;
 
-the entry's motion stretched to the new step time (``Solution.resampled_guess``) and IPOPT
-warm-started from it (``Study.solve(warm_start=True)``). With no match, or ``predyn predict
---cold``, the walk starts as ``initial_guess: sagittal`` does. Carried loads, joint weights
-and the physiology settings may differ: the entry is only a start.
+the entry's motion stretched to the new step (or stride) time (``Solution.resampled_guess``)
+and IPOPT warm-started from it (``Study.solve(warm_start=True)``). With no match, or
+``predyn predict --cold``, the walk starts as ``initial_guess: sagittal`` does. From a plain
+step, carried loads, joint ranges, joint weights and the physiology settings may differ: the
+entry is only a start.
 """
 
 from __future__ import annotations
@@ -58,6 +64,9 @@ class LibraryGait:
     leading: str
     #: the ground it was solved on (``Ground.describe()``)
     ground: dict = field(compare=False)
+    #: the condition it was solved under (``WalkConfig.condition``; {}: a plain step, as an
+    #: entry that does not record one was)
+    condition: dict = field(compare=False)
     #: the solved step itself (read once with the entry)
     solution: Solution = field(repr=False, compare=False)
 
@@ -68,7 +77,13 @@ class LibraryGait:
         return cls(folder, float(s["speed_m_s"]), float(s["step_length_m"]),
                    float(s["subject"]["stature"]), float(s["subject"]["mass"]),
                    tuple(sol.dof_names), tuple(s["contact_frames"]), str(s["leading_foot"]),
-                   dict(s.get("ground") or {"kind": "flat"}), sol)
+                   dict(s.get("ground") or {"kind": "flat"}), dict(s.get("condition") or {}),
+                   sol)
+
+    @property
+    def is_stride(self) -> bool:
+        """Whether the entry is a stride (a full gait cycle) rather than a step."""
+        return self.condition.get("task") == "stride"
 
     def ground_gap(self, task: dict) -> float | None:
         """How far the task's ground is from the entry's (dimensionless), None if the entry
@@ -86,16 +101,19 @@ class LibraryGait:
 
     def same_nlp(self, pred: WalkPrediction) -> bool:
         """Whether the task's NLP is the entry's up to the task's numbers (speed, step,
-        subject): a step on the entry's very ground (a stair's position is the guess's).
-        Then the entry's scales apply, and the entry's ground is kept."""
-        return not pred.is_stride and same_ground(self.ground, pred.contact.ground.describe())
+        subject): a step from a step entry or a stride from a stride entry, on the entry's
+        very ground (a stair's position is the guess's). Then the entry's scales apply, and
+        the entry's ground is kept."""
+        return (pred.is_stride == self.is_stride
+                and same_ground(self.ground, pred.contact.ground.describe()))
 
     def distance(self, pred: WalkPrediction) -> float | None:
         """How far the task is from this entry (dimensionless), None if it does not match."""
         subject = pred.config.subject
         if (tuple(pred.skeleton.dof_names) != self.dof_names
                 or tuple(p.frame for p in pred.contact.points) != self.contact_frames
-                or pred.config.leading != self.leading):
+                or pred.config.leading != self.leading
+                or (self.condition and self.condition != pred.config.condition())):
             return None
         ground = self.ground_gap(pred.contact.ground.describe())
         if ground is None:
@@ -133,14 +151,18 @@ def entries(library: Path = LIBRARY) -> list[LibraryGait]:
 
 
 def nearest(pred: WalkPrediction, library: Path = LIBRARY) -> LibraryGait | None:
-    """The matching entry nearest to the walk's task, or None."""
-    scored = [(d, g) for g in entries(library) if (d := g.distance(pred)) is not None]
-    return min(scored, key=lambda p: p[0])[1] if scored else None
+    """The matching entry nearest to the walk's task, or None: one of the task's own
+    condition first (a backpack walk starts from the backpack entry, not from the plain
+    step at the same speed), else the nearest plain step."""
+    condition = pred.config.condition()
+    scored = [(g.condition != condition, d, g.folder.name, g) for g in entries(library)
+              if (d := g.distance(pred)) is not None]
+    return min(scored, key=lambda p: p[:3])[3] if scored else None
 
 
 def library_guess(pred: WalkPrediction, gait: LibraryGait):  # noqa: ANN201 - GuessProvider
-    """The entry's step stretched to the walk's step time (a warm start)."""
-    return gait.solution.resampled_guess(pred.step_time)
+    """The entry's step (or stride) stretched to the walk's (a warm start)."""
+    return gait.solution.resampled_guess(pred.horizon_time)
 
 
 #: folder of the solution the entry's NLP took its scales from (with its multipliers)
@@ -156,7 +178,7 @@ def library_scale_guess(pred: WalkPrediction, gait: LibraryGait):  # noqa: ANN20
     folder = gait.folder / SCALES
     if not (folder / "solution.npz").is_file():
         return None
-    return Solution.load(folder).resampled_guess(pred.step_time)
+    return Solution.load(folder).resampled_guess(pred.horizon_time)
 
 
 def library_multipliers(gait: LibraryGait) -> dict[str, np.ndarray] | None:

@@ -737,7 +737,9 @@ def solve_from_library(pred: WalkPrediction, gait: gait_library.LibraryGait,
     if scales is not None:
         # the NLP of the entry (and its multipliers): scaled from the same guess
         pred.study.transcription.scale_guess = scales
-    start_guess = (stride_guess(pred, gait.solution, gait.step_length) if pred.is_stride
+    # (a stride from a step entry: the step and its mirror image)
+    start_guess = (stride_guess(pred, gait.solution, gait.step_length)
+                   if pred.is_stride and not gait.is_stride
                    else gait_library.library_guess(pred, gait))
     kept = own_ground(pred, gait.ground) if same_nlp else None
     step = pred.study.solve(ground_start(pred, start_guess, kept), warm_start=True,

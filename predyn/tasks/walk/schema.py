@@ -327,3 +327,19 @@ class WalkConfig(Strict):
     def joint_weights(self) -> dict[str, float]:
         """The measure's per-DOF weights as declared ({} without any)."""
         return dict(self.measure_config().joint_weights or {})
+
+    def condition(self) -> dict[str, object]:
+        """What the task declares about the body beyond its numbers (speed, step, subject)
+        and its ground, as a walk's summary records it and the gait library matches it:
+        the task when it is not a step, the carried loads, the declared joint ranges; {} for
+        a plain step. JSON values (lists, floats), so that a recorded one compares equal."""
+        out: dict[str, object] = {}
+        if self.task != "walk":
+            out["task"] = self.task
+        if self.loads:
+            out["loads"] = [{"segment": load.segment, "mass": float(load.mass),
+                             "offset": [float(x) for x in load.offset]} for load in self.loads]
+        if self.joint_ranges:
+            out["joint_ranges"] = {k: [float(lo), float(hi)]
+                                   for k, (lo, hi) in sorted(self.joint_ranges.items())}
+        return out

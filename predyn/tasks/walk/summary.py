@@ -221,6 +221,10 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: 
                      "heel_off": pred.gait_schedule.heel_off,
                      "toe_off": pred.gait_schedule.toe_off},
         "ground": contact.ground.describe(),
+        # what the task declares beyond its numbers (a stride, loads, joint ranges): the
+        # gait library starts a task of a recorded condition only from that condition's
+        # entries or plain steps (predyn.tasks.walk.library)
+        "condition": pred.config.condition(),
     }
     clearance = nosing_clearance(contact.ground, x)
     if clearance is not None:
