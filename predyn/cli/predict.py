@@ -39,6 +39,7 @@ def _run(args: argparse.Namespace) -> int:
     from predyn.errors import OutputError
     from predyn.solve.stop import INTERRUPTED
     from predyn.tasks import TASKS, runner_of
+    from predyn.viz.background import drawing
 
     cfg = load_config(args.config)
     task = TASKS[cfg.task]
@@ -54,18 +55,25 @@ def _run(args: argparse.Namespace) -> int:
     try:
         with OutputFolder(out, stamp) as folder:
             with stop_on_signals() as stop:
-                solution = module.run(cfg, folder.work, log=None if args.quiet else sys.stdout,
-                                      cold=args.cold)
-                line = module.report(solution)
-                validation = validation_line(folder.work, shown) if task.validated else None
-                html = (write_motion_html(folder.work, shown)
-                        if not args.no_html and solution.model_path else None)
-                exported = []
-                if args.export and solution.model_path:
-                    from predyn.export.folder import export
+                # a walk's gait figures are drawn by a child process beside the validation
+                # and the playback file (the README command ~5.4 -> ~4.7 s wall;
+                # docs/walking.md, Speed); the block waits for it before the folder is
+                # committed
+                with drawing():
+                    solution = module.run(cfg, folder.work,
+                                          log=None if args.quiet else sys.stdout,
+                                          cold=args.cold)
+                    line = module.report(solution)
+                    validation = (validation_line(folder.work, shown) if task.validated
+                                  else None)
+                    html = (write_motion_html(folder.work, shown)
+                            if not args.no_html and solution.model_path else None)
+                    exported = []
+                    if args.export and solution.model_path:
+                        from predyn.export.folder import export
 
-                    exported = [shown / p.relative_to(folder.work)
-                                for p in export(folder.work, args.export)]
+                        exported = [shown / p.relative_to(folder.work)
+                                    for p in export(folder.work, args.export)]
                 folder.commit()
     except OSError as exc:
         raise OutputError(exc, str(shown)) from None

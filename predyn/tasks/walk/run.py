@@ -624,10 +624,11 @@ def postprocess(pred: WalkPrediction, step: Solution, out: Path | None,
         atomic_write_text(out / "grf.csv", grf_csv(cycle, pred.body_weight))
         if not plots:
             return step, cycle
+        from predyn.viz.background import draw
         from predyn.viz.gait_plots import plot_gait
 
-        plot_gait(cycle, out, pred.body_weight, pred.config.leading,
-                  foot_outlines(pred))
+        # (in a child process inside predict's drawing block: beside the validation)
+        draw(plot_gait, cycle, out, pred.body_weight, pred.config.leading, foot_outlines(pred))
     return step, cycle
 
 
