@@ -95,8 +95,9 @@ GAITS = {"human55_walk_1.3": (ROOT / "configs" / "walk.yaml",
          # the tasks of a condition (loads, a stride, a brace, a weak ankle): each config's own
          # solve, so that `predyn predict` of the shipped config starts from its optimum (from
          # the level entry the backpack walk reached a 1.2 % higher one, the braced stride
-         # took 246 iterations; docs/tasks.md); the backpack's first build ``--from`` its walk
-         # from the level entry before this one
+         # took 246 iterations; docs/tasks.md); the first builds of the backpack and the weak
+         # ankle also ``--from`` their solves from the previous level entry (lower optima),
+         # the braced stride's ``--starts from --from`` its 246-iteration solve
          "human55_backpack_1.3": (ROOT / "configs" / "walk_backpack.yaml", ("nearest",)),
          "human55_stride_1.3": (ROOT / "configs" / "stride.yaml", ("nearest",)),
          "human55_stride_brace_1.3": (ROOT / "configs" / "stride_knee_brace.yaml",

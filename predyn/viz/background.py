@@ -49,7 +49,7 @@ def draw(fn: Callable[..., object], *args: object, **kwargs: object) -> None:
 @contextmanager
 def drawing() -> Iterator[None]:
     """A block whose :func:`draw` calls run in child processes; its end waits for them and
-    raises RuntimeError naming the first that failed (its traceback is on stderr)."""
+    raises RuntimeError naming those that failed (their tracebacks are on stderr)."""
     global _pending
     outer, _pending = _pending, []
     children = _pending
