@@ -92,6 +92,8 @@ GAITS = {"human55_walk_1.3": (ROOT / "configs" / "walk.yaml",
          # the +5 deg ramp: from the level entry (``--from`` the walk_slope folder `predyn
          # predict` made from it the first time), which it took 193 iterations to leave
          "human55_slope_5": (ROOT / "configs" / "walk_slope.yaml", ("library",)),
+         # the -5 deg ramp: from the level entry (95 iterations, 2 min, the first time)
+         "human55_slope_down_5": (ROOT / "configs" / "walk_slope_down.yaml", ("nearest",)),
          # the tasks of a condition (loads, a stride, a brace, a weak ankle): each config's own
          # solve, so that `predyn predict` of the shipped config starts from its optimum (from
          # the level entry the backpack walk reached a 1.2 % higher one, the braced stride

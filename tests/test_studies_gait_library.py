@@ -94,10 +94,10 @@ def test_a_stair_starts_only_from_a_stair_of_a_near_rise(library) -> None:
 
 def test_the_shipped_configs_find_their_shipped_entries() -> None:
     """The README walk starts from the level entry, the fast walk from the fast entry, the
-    stair config from the stair entry, the +5 deg ramp from its own entry, and the -5 deg
-    ramp from the level one (a start only: another ground, 10 deg from the ramp's entry); the
-    backpack walk and the three strides from their own entries (of their conditions), each
-    the same NLP; a task between the two speeds from the nearer."""
+    stair config from the stair entry, each 5 deg ramp from its own entry (the -5 deg one's
+    the first entry of a downhill ground), the backpack walk and the three strides from their
+    own entries (of their conditions), each the same NLP; a task between the two speeds from
+    the nearer; a ramp of another angle from the level entry."""
     root = Path(__file__).resolve().parents[1] / "configs"
     found = {}
     for name in ("walk", "walk_fast", "stair_step", "walk_slope", "walk_slope_down",
@@ -109,7 +109,7 @@ def test_the_shipped_configs_find_their_shipped_entries() -> None:
                      "walk_fast": ("human55_walk_1.6", True),
                      "stair_step": ("human55_stair_0.17", True),
                      "walk_slope": ("human55_slope_5", True),
-                     "walk_slope_down": ("human55_walk_1.3", False),
+                     "walk_slope_down": ("human55_slope_down_5", True),
                      "walk_backpack": ("human55_backpack_1.3", True),
                      "stride": ("human55_stride_1.3", True),
                      "stride_knee_brace": ("human55_stride_brace_1.3", True),
@@ -120,6 +120,13 @@ def test_the_shipped_configs_find_their_shipped_entries() -> None:
         data["speed"] = speed
         pred = walk.build(config_from_data(data, root / "walk.yaml"), None, log=None)
         assert gait_library.nearest(pred).folder.name == entry, speed
+    # another ramp: the level entry (a ground gap of 0 to any ramp) before a ramp's entry
+    # 2 deg away; the ramp's own entry only for its very ground (its NLP), whatever the names
+    data["speed"] = 1.3
+    for angle, entry in ((-3.0, "human55_walk_1.3"), (-5.0, "human55_slope_down_5")):
+        data["ground"] = {"kind": "incline", "angle": angle}
+        pred = walk.build(config_from_data(data, root / "walk.yaml"), None, log=None)
+        assert gait_library.nearest(pred).folder.name == entry, angle
 
 
 def test_the_shipped_entries_name_their_model_relative_to_their_own_folder() -> None:

@@ -153,11 +153,13 @@ def entries(library: Path = LIBRARY) -> list[LibraryGait]:
 def nearest(pred: WalkPrediction, library: Path = LIBRARY) -> LibraryGait | None:
     """The matching entry nearest to the walk's task, or None: one of the task's own
     condition first (a backpack walk starts from the backpack entry, not from the plain
-    step at the same speed), else the nearest plain step."""
+    step at the same speed), else a plain step; among those, one of the task's NLP first
+    (:meth:`LibraryGait.same_nlp`: the 5 deg ramp starts from the ramp's entry, not from
+    the level one, whose ground gap to any ramp is 0), then the nearest."""
     condition = pred.config.condition()
-    scored = [(g.condition != condition, d, g.folder.name, g) for g in entries(library)
-              if (d := g.distance(pred)) is not None]
-    return min(scored, key=lambda p: p[:3])[3] if scored else None
+    scored = [(g.condition != condition, not g.same_nlp(pred), d, g.folder.name, g)
+              for g in entries(library) if (d := g.distance(pred)) is not None]
+    return min(scored, key=lambda p: p[:4])[4] if scored else None
 
 
 def library_guess(pred: WalkPrediction, gait: LibraryGait):  # noqa: ANN201 - GuessProvider
