@@ -253,3 +253,25 @@ def test_regularization_adds_epsilon_to_the_diagonal_only() -> None:
     assert np.array_equal(jac1(x0, np.zeros(0))[1].full(), jac0(x0, np.zeros(0))[1].full())
     with pytest.raises(ValueError, match="regularization"):
         point_blocks.derivative_functions(x, f, g, regularization=-1.0)
+
+
+def test_a_per_point_function_of_one_row_equals_casadi() -> None:
+    """A per-point function with one output row (a single clearance row per point): its
+    mapped output is a row vector, whose blocks are placed like a column's."""
+    q = ca.SX.sym("q", 3)
+    one = ca.Function("one", [q], [ca.sumsqr(q) * ca.sin(q[0])])
+    x = ca.MX.sym("x", 3 * M)
+    g = ca.vec(one.map(M)(ca.reshape(x, 3, M))) + 0.1 * x[:M] ** 2
+    jac = point_blocks.jacobian_function(x, g)
+    ref = ca.Function("ref", [x], [ca.jacobian(g, x)])
+    x0 = _point(x.shape[0])
+    J_new = jac(x0, np.zeros(0))[1]
+    J_ref = ref(x0)
+    assert np.max(np.abs((J_new - J_ref).full())) <= 1e-12 * np.max(np.abs(J_ref.full()))
+    f = ca.sumsqr(x)
+    hess = point_blocks.hessian_function(x, f, g)
+    lf, lg = ca.MX.sym("lf"), ca.MX.sym("lg", g.shape[0])
+    href = ca.Function("href", [x, lf, lg], [ca.triu(ca.hessian(lf * f + ca.dot(lg, g), x)[0])])
+    lam = _point(g.shape[0], seed=2)
+    A, B = href(x0, 0.7, lam).full(), hess(x0, np.zeros(0), 0.7, lam).full()
+    assert np.max(np.abs(A - B)) <= 1e-12 * np.max(np.abs(A))

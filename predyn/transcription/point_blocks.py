@@ -173,7 +173,8 @@ def _block_diagonal(values: ca.MX, pattern: ca.Sparsity, rows: list[int], cols: 
                                       gc.tolist(), True)
     order = np.empty(src.size, dtype=np.int64)
     order[np.asarray(mapping, dtype=np.int64)] = src
-    return ca.MX(sp, values.nz[order.tolist()]) if src.size else ca.MX(sp)
+    # (nz[...] of a row vector, a per-point function of one row, is a row vector)
+    return ca.MX(sp, ca.vec(values.nz[order.tolist()])) if src.size else ca.MX(sp)
 
 
 @dataclass(frozen=True)
