@@ -23,6 +23,10 @@ contact:
   min_foot_distance: 0.05   # m
   foot_separation: distance
   foot_separation_last: true
+  # ... nor above the feet: without this the fast step's swing shank passes through the
+  # stance one (their axes 0.1 mm apart; the step 0.038 m wide); the shanks' axes at
+  # least 5 cm apart in every NLP of the walk (docs/walking.md, Other configs)
+  min_shank_distance: 0.05   # m
 # The performance measure: the effort of the actuators, plus what stretched tissue and fast
 # segment motions cost (PredSim's passive-torque and acceleration terms, Falisse et al. 2019;
 # docs/walking.md "Physiology"): passive moments are not free, a trunk rocking about the hips

@@ -25,6 +25,10 @@ contact:
   min_foot_distance: 0.05   # m
   foot_separation: distance
   foot_separation_last: true
+  # ... nor above the feet: without this the swing shank passes 2.7 cm from the stance
+  # one's axis uphill; the shanks' axes at least 5 cm apart in every NLP of the walk
+  # (docs/walking.md, Other configs)
+  min_shank_distance: 0.05   # m
 ground: {kind: incline, angle: 5.0}   # deg; negative: downhill
 # The performance measure: the effort of the actuators, plus what stretched tissue and fast
 # segment motions cost (PredSim's passive-torque and acceleration terms, Falisse et al. 2019;

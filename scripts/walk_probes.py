@@ -31,6 +31,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # priced per N m as the arms'
     python scripts/walk_probes.py feet-between-nodes DIR       # contact heights between
                                                                # nodes, the feet's gaps, |q''|
+    python scripts/walk_probes.py leg-distance DIR             # how close the shanks,
+                                                               # knees and ankles come
     python scripts/walk_probes.py at-bounds DIR                # the DOF of a walk that
                                                                # reach their NLP bounds
     python scripts/walk_probes.py heel-off [--out DIR]         # 55 DOF, the schedule's heel
@@ -939,6 +941,53 @@ def feet_between_nodes(folder: Path) -> dict[str, object]:
                               "dof": step.dof_names[k]}}
 
 
+def segment_distance(a1: np.ndarray, b1: np.ndarray, a2: np.ndarray,
+                     b2: np.ndarray) -> tuple[float, float, float]:
+    """Least distance (m) between the segments a1-b1 and a2-b2 (3-vectors, m), and where:
+    the fractions s, t in [0, 1] from a1 and from a2 of the closest points (the clamped
+    closest-point solution of the two lines; Ericson, Real-Time Collision Detection, 5.1.9)."""
+    d1, d2, r = b1 - a1, b2 - a2, a1 - a2
+    a, e, f = float(d1 @ d1), float(d2 @ d2), float(d2 @ r)
+    c, b = float(d1 @ r), float(d1 @ d2)
+    den = a * e - b * b
+    s = float(np.clip((b * f - c * e) / den, 0.0, 1.0)) if den > 1e-12 * a * e else 0.0
+    t = (b * s + f) / e
+    if t < 0.0 or t > 1.0:
+        t = float(np.clip(t, 0.0, 1.0))
+        s = float(np.clip((t * b - c) / a, 0.0, 1.0))
+    return float(np.linalg.norm(a1 + s * d1 - (a2 + t * d2))), s, t
+
+
+def leg_distance(folder: Path, samples: int = BETWEEN_NODES_SAMPLES) -> dict[str, object]:
+    """From a walk folder alone: how close the legs come to each other over the step, at
+    ``samples`` instants (between nodes too). The shank as the segment from the knee joint
+    (the ``*_shank`` frame) to the ankle joint (``*_rearfoot``, or the sagittal model's
+    ``*_foot``): the least distance between the two shanks (m), when (s) and where along
+    each (the fraction from the knee), and the least knee-to-knee and ankle-to-ankle
+    distances. Distances between axes: a body's surfaces meet at the sum of its two radii."""
+    from predyn.dynamics import frame_placement
+    from predyn.skeleton import Skeleton
+
+    step = Solution.load(folder)
+    model = Skeleton.from_urdf(step.model_path, root=step.root, visuals=False).model
+    ankle = "rearfoot" if model.existFrame("left_rearfoot") else "foot"
+    t = np.linspace(0.0, step.final_time, samples)
+    q = step.sample(t)["q"]
+    at = {f"{side}_{part}": np.asarray(frame_placement(model, f"{side}_{part}")
+                                       .map(samples)(q)[0])
+          for side in ("left", "right") for part in ("shank", ankle)}
+    shanks = [segment_distance(at["left_shank"][:, k], at[f"left_{ankle}"][:, k],
+                               at["right_shank"][:, k], at[f"right_{ankle}"][:, k])
+              for k in range(samples)]
+    k = int(np.argmin([d for d, _, _ in shanks]))
+    knees = np.linalg.norm(at["left_shank"] - at["right_shank"], axis=0)
+    ankles = np.linalg.norm(at[f"left_{ankle}"] - at[f"right_{ankle}"], axis=0)
+    return {"shanks": {"least_distance_m": shanks[k][0], "at_s": float(t[k]),
+                       "left_from_knee": shanks[k][1], "right_from_knee": shanks[k][2]},
+            "joints": {"least_knee_distance_m": float(knees.min()),
+                       "least_ankle_distance_m": float(ankles.min())}}
+
+
 #: shoulder-bound's declared abduction range (deg; it applies to both sides)
 SHOULDER_BOUND = {"left_shoulder_abduction": [-5.0, 180.0]}
 
@@ -1013,6 +1062,7 @@ FOLDER_PROBES = {"free-moment": (1, free_moment), "yaw-momentum": (1, yaw_moment
                  "arms-down-from": (1, arms_down_from), "at-bounds": (1, at_bounds),
                  "girdle-load": (1, girdle_load), "yaw-chain": (1, yaw_chain),
                  "feet-between-nodes": (1, feet_between_nodes),
+                 "leg-distance": (1, leg_distance),
                  "arm-clearance": (1, arm_clearance)}
 #: folder probes that solve from their folder, writing under --out too
 SOLVE_FROM_FOLDER = ("power-from", "arms-down-from")
@@ -1024,7 +1074,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("folders", nargs="*", type=Path,
                     help="walk result folders: one for free-moment, yaw-momentum, "
                          "ground-yaw, yaw-chain, at-bounds, girdle-load, arm-clearance, "
-                         "feet-between-nodes, "
+                         "feet-between-nodes, leg-distance, "
                          "power-from and arms-down-from (the start), two for effort-split")
     ap.add_argument("--out", type=Path, default=Path("out/walk_probes"))
     args = ap.parse_args(argv)

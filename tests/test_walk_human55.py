@@ -146,6 +146,44 @@ def test_the_arms_are_kept_outside_the_trunk(tmp_path: Path) -> None:
     assert off.arm_check is not None and off.arm_check.points == pred.arm_check.points
 
 
+def test_the_shanks_are_kept_apart_where_the_config_says(tmp_path: Path) -> None:
+    """contact.min_shank_distance: two rows >= 1 at every point but the last, in the walk's
+    NLP and in its relaxed first problem (they are not the feet's separation), recorded
+    with the separation; 0 (the schema's default): no rows and the record as before; none
+    on a planar model."""
+    from predyn.task.constraints.shank_clearance import ShankClearance
+
+    records = {}
+    for d in (0.05, 0.0):
+        data = human55_walk_data(4)
+        data["contact"] = {**data["contact"], "foot_separation": "distance",
+                           "foot_separation_last": True, "min_shank_distance": d}
+        data["solver"] = {**data.get("solver", {}), "progress_every": 0}
+        cfg = load_config(write_config(tmp_path, data, f"shank_{d}.yaml"))
+        pred = walk.build(cfg, tmp_path / "o", log=None)
+        records[d] = cfg.contact.separation_record()
+        mine = [c for c in pred.problem.constraints if isinstance(c, ShankClearance)]
+        if not d:
+            assert not mine
+            continue
+        assert [c.distance for c in mine] == [0.05]
+        assert mine[0] in pred.study.relaxed_first.problem.constraints
+        nlp = pred.study.transcription.transcribe(pred.problem, walk.kinematic_guess(pred))
+        rows = nlp.constraint_groups["shank_clearance"]
+        assert rows.stop - rows.start == 2 * (2 * 4 + 1 - 1)
+        assert np.all(nlp.lbg[rows] == 1.0) and np.all(np.isinf(nlp.ubg[rows]))
+    assert records[0.05] == {**records[0.0], "min_shank_distance_m": 0.05}
+    assert "min_shank_distance_m" not in records[0.0]
+    # a planar model's legs move in parallel planes: no rows, as no feet's separation
+    from tests.conftest import sagittal_walk_data
+
+    data = sagittal_walk_data(4)
+    data["contact"] = {**data.get("contact", {}), "min_shank_distance": 0.05}
+    planar = walk.build(load_config(write_config(tmp_path, data, "planar.yaml")),
+                        tmp_path / "p", log=None)
+    assert not any(isinstance(c, ShankClearance) for c in planar.problem.constraints)
+
+
 def test_a_separation_imposed_last_solves_each_nlp_without_it_first(tmp_path: Path) -> None:
     """contact.foot_separation_last: the walk's NLP has a relaxed first problem, the same
     but for the separation rows; the stages before it (the arms held, a coarse mesh) leave

@@ -62,6 +62,7 @@ from predyn.task import (
     WeightedSum,
 )
 from predyn.task.constraints.body_clearance import BodyClearance, Clearance
+from predyn.task.constraints.shank_clearance import ShankClearance
 from predyn.task.contact import (
     ContactForceSquare,
     ContactPoint,
@@ -294,6 +295,15 @@ def build(cfg: WalkConfig, out: Path | None = None,
     arm_check = arm_trunk_check(cfg, skeleton)
     if cfg.arm_clearance and arm_check is not None:
         constraints.append(arm_check)
+    # (on a planar model the legs move in two parallel planes and cannot cross, as the
+    # feet's separation is left out there)
+    if cfg.contact.min_shank_distance and all(contact.lateral_free):
+        try:
+            constraints.append(ShankClearance(skeleton.model, cfg.contact.min_shank_distance,
+                                              cyclic_end=True))
+        except ValueError as exc:
+            raise ConfigError(f"expected a model with both shanks and ankles ({exc})",
+                              file=file, key="contact.min_shank_distance") from None
 
     if stride:
         scale_torque_capacity(skeleton, actuated, cfg.torque_capacity, file)

@@ -79,6 +79,10 @@ class ContactConfig(Strict):
     #: least distance (m; 0: not imposed) between every left-foot and every right-foot point,
     #: as ``foot_separation`` measures it: the legs cannot pass through each other
     min_foot_distance: Annotated[Real, Field(ge=0.0, le=0.3)] = 0.05
+    #: least distance (m; 0: not imposed) between the two shanks' axes, knee to ankle, at
+    #: every collocation point and in every NLP of the walk (``predyn.task.constraints.
+    #: shank_clearance``): the swing leg cannot pass through the stance leg above the feet
+    min_shank_distance: Annotated[Real, Field(ge=0.0, le=0.3)] = 0.0
     #: ``lateral``: every left-foot point that far to the left of every right-foot point, at
     #: every collocation point (a floor on the step width too: the feet's inner edges that
     #: far apart in double support); ``distance``: the points' distance in space, so feet
@@ -96,9 +100,13 @@ class ContactConfig(Strict):
     def separation_record(self) -> dict[str, object]:
         """The separation rows as a walk's summary records them (the library compares
         them before it hands an entry's multipliers to a task): kind, least distance (m;
-        0: none), whether imposed last."""
-        return {"kind": self.foot_separation, "min_distance_m": float(self.min_foot_distance),
-                "last": bool(self.foot_separation_last)}
+        0: none), whether imposed last, and the shanks' least distance where imposed."""
+        record = {"kind": self.foot_separation,
+                  "min_distance_m": float(self.min_foot_distance),
+                  "last": bool(self.foot_separation_last)}
+        if self.min_shank_distance:  # (walks without it record what they did before)
+            record["min_shank_distance_m"] = float(self.min_shank_distance)
+        return record
 
 
 class PassiveConfig(Strict):

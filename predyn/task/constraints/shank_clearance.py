@@ -1,0 +1,116 @@
+r"""Shank clearance: the two shanks kept apart, so that one leg cannot pass through the other.
+
+Each shank is the segment from its knee joint (the origin of the ``*_shank`` frame) to its
+ankle joint (the ``*_rearfoot`` frame, or the one-segment foot's ``*_foot``), sampled at
+:math:`n` points :math:`p_i = k + s_i (a - k)`, :math:`s_i = i / (n - 1)`. At every
+collocation point the squared distances of every left point from every right point, in units
+of the least distance :math:`d` (m), are kept at or above 1 through their smooth minimum
+(:func:`~predyn.task.constraints.body_clearance.smooth_min`, :math:`\beta = 50`):
+
+.. math::
+
+    c = m - \frac{1}{\beta} \log \sum_{i, j} e^{-\beta (c_{ij} - m)} \ge 1, \qquad
+    c_{ij} = \frac{|p_i^l(q) - p_j^r(q)|^2}{d^2},
+
+in two rows, the left shank's upper and lower halves (a lower bound of the plain minimum;
+two rows rather than one so that the rows stay O(1) each and a crossing near either end has
+its own row). With :math:`n = 9` the points are ~5 cm apart along a 0.44 m shank, so a
+crossing between samples is within a few mm of the sampled distance at :math:`d` = 5 cm.
+
+Why: the walks keep every left-foot point 5 cm from every right-foot point (the contact's
+``Separation``); nothing else of the legs. A fast walk then passes the swing shank *through*
+the stance one, 6 cm above the swing ankle, while the foot points stay 5 cm and the ankles
+11 cm apart (``python scripts/walk_probes.py leg-distance DIR``; docs/walking.md, Other
+configs). Real legs cannot; the distance is between axes (the drawn shank is 4.9 cm in
+radius), so :math:`d` = 5 cm forbids the crossing, not every touch. Like the feet's
+separation and the arms' clearance, a fact of the body, not of gait data.
+
+Under a cyclic end (a mirrored or periodic step) the last point's rows are the first
+point's image and are left out (``cyclic_end``). A walk declares the distance
+(``contact.min_shank_distance``) and imposes the rows in every NLP it solves, on models whose
+legs can move sideways (a planar model's cannot cross).
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+from typing import TYPE_CHECKING
+
+import casadi as ca
+import numpy as np
+
+from predyn.dynamics.kinematics import frame_placement
+from predyn.task.constraints.base import Constraint
+from predyn.task.constraints.body_clearance import smooth_min
+
+if TYPE_CHECKING:
+    import pinocchio as pin
+
+    from predyn.transcription.base import SymbolicTrajectory
+
+#: points sampled along each shank, knee to ankle (module docstring)
+SHANK_SAMPLES = 9
+
+
+def ankle_frame(model: pin.Model, side: str) -> str:
+    """The frame at the ankle joint of ``side`` (``left``/``right``): the two-segment foot's
+    rearfoot, else the one-segment foot."""
+    return f"{side}_rearfoot" if model.existFrame(f"{side}_rearfoot") else f"{side}_foot"
+
+
+def shank_clearance_function(model: pin.Model, distance: float,
+                             samples: int = SHANK_SAMPLES) -> ca.Function:
+    """``Function(q) -> c`` (2 rows, >= 1: the shanks' axes at least ``distance`` m apart;
+    module docstring)."""
+    q = ca.SX.sym("q", model.nq)
+    s = np.linspace(0.0, 1.0, samples)
+    points = {}
+    for side in ("left", "right"):
+        knee = frame_placement(model, f"{side}_shank")(q)[0]
+        ankle = frame_placement(model, ankle_frame(model, side))(q)[0]
+        points[side] = [knee + f * (ankle - knee) for f in s]
+    half = samples // 2
+    rows = [smooth_min(ca.vertcat(*[ca.sumsqr(pl - pr) / distance**2 for pl in part
+                                    for pr in points["right"]]))
+            for part in (points["left"][:half], points["left"][half:])]
+    return ca.Function("shank_clearance", [q], [ca.vertcat(*rows)], ["q"], ["c"])
+
+
+class ShankClearance(Constraint):
+    """The shanks' axes at least ``distance`` m apart at every collocation point (module
+    docstring).
+
+    Args:
+        model: the kinematic model (frames ``left_shank``, ``right_shank`` and each ankle's).
+        distance: the least distance (m, > 0) between the two shanks' axes.
+        cyclic_end: the task's end is its start's image (mirror or periodic): the last
+            point's rows are left out.
+    """
+
+    name = "shank_clearance"
+
+    def __init__(self, model: pin.Model, distance: float, cyclic_end: bool = False):
+        if not distance > 0:
+            raise ValueError(f"ShankClearance: expected a distance > 0 m, got {distance}")
+        for side in ("left", "right"):
+            if not (model.existFrame(f"{side}_shank")
+                    and model.existFrame(ankle_frame(model, side))):
+                raise ValueError(f"ShankClearance: the model has no {side}_shank frame or "
+                                 f"no {side} ankle frame ({side}_rearfoot or {side}_foot)")
+        self.model = model
+        self.distance = float(distance)
+        self.cyclic_end = bool(cyclic_end)
+
+    @cached_property
+    def function(self) -> ca.Function:
+        return shank_clearance_function(self.model, self.distance)
+
+    def impose(self, traj: SymbolicTrajectory) -> None:
+        M = traj.n_points - 1 if self.cyclic_end else traj.n_points
+        values = self.function.map(M)(traj.q[:, :M])
+        traj.add_constraint(self.name, ca.vec(values), lower=1.0, upper=np.inf)
+
+    def values(self, q: np.ndarray) -> np.ndarray:
+        """(2, samples) row values of a motion q (nq x samples): >= 1 is clear."""
+        q = np.asarray(q, float)
+        return np.asarray(self.function.map(q.shape[1])(q))

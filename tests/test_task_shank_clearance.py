@@ -1,0 +1,99 @@
+"""The shanks kept apart (predyn.task.constraints.shank_clearance)."""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from predyn.task.constraints.body_clearance import SMOOTH_MIN_SHARPNESS
+from predyn.task.constraints.shank_clearance import (
+    SHANK_SAMPLES,
+    ShankClearance,
+    shank_clearance_function,
+)
+from tests.conftest import human55_model
+
+D = 0.05  # m
+
+
+@pytest.fixture(scope="module")
+def model():
+    return human55_model()
+
+
+def _pose(model, **deg: float) -> np.ndarray:  # noqa: ANN001
+    q = np.zeros(model.nq)
+    for name, value in deg.items():
+        q[model.joints[model.getJointId(name)].idx_q] = np.radians(value)
+    return q
+
+
+def _sampled_distances(model, q: np.ndarray) -> np.ndarray:  # noqa: ANN001
+    """Every left-right pair of the SHANK_SAMPLES points per shank, by Pinocchio (m)."""
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, q)
+    s = np.linspace(0.0, 1.0, SHANK_SAMPLES)
+    pts = {}
+    for side in ("left", "right"):
+        k = data.oMf[model.getFrameId(f"{side}_shank")].translation
+        a = data.oMf[model.getFrameId(f"{side}_rearfoot")].translation
+        pts[side] = k[None] + s[:, None] * (a - k)[None]
+    return np.linalg.norm(pts["left"][:, None] - pts["right"][None], axis=2)
+
+
+def test_legs_side_by_side_are_clear_and_crossed_legs_are_not(model) -> None:
+    """Standing, the shanks are the hip width apart (rows well above 1); the left leg
+    adducted 20 deg puts its shank through the right one: a row below 1, as the sampled
+    distances say."""
+    f = shank_clearance_function(model, D)
+    rest = np.asarray(f(np.zeros(model.nq))).ravel()
+    apart = _sampled_distances(model, np.zeros(model.nq)).min()
+    assert apart > 0.15 and np.all(rest > (0.15 / D) ** 2 - 1.0)
+    crossed = _pose(model, left_hip_adduction=20.0)
+    d = _sampled_distances(model, crossed).min()
+    rows = np.asarray(f(crossed)).ravel()
+    assert d < D and rows.min() < 1.0
+
+
+def test_the_rows_are_the_smooth_minimum_of_the_sampled_distances(model) -> None:
+    """Each row is within log(pairs)/beta below the least (d_ij / D)^2 of its half of the
+    left shank, and not above it."""
+    f = shank_clearance_function(model, D)
+    rng = np.random.default_rng(5)
+    half = SHANK_SAMPLES // 2
+    for _ in range(4):
+        q = _pose(model, left_hip_flexion=rng.uniform(-20, 30),
+                  left_hip_adduction=rng.uniform(-5, 15), left_knee_flexion=rng.uniform(0, 60),
+                  right_hip_flexion=rng.uniform(-20, 30))
+        c = (_sampled_distances(model, q) / D) ** 2
+        rows = np.asarray(f(q)).ravel()
+        for row, part in zip(rows, (c[:half], c[half:]), strict=True):
+            slack = np.log(part.size) / SMOOTH_MIN_SHARPNESS
+            assert part.min() - slack - 1e-9 <= row <= part.min() + 1e-9
+
+
+def test_rows_at_every_point_but_the_last_under_a_cyclic_end(model) -> None:
+    class Traj:  # the part of SymbolicTrajectory the constraint uses
+        n_points = 7
+
+        def __init__(self) -> None:
+            self.q = ca.MX.sym("q", model.nq, self.n_points)
+            self.rows = []
+
+        def add_constraint(self, name, expr, *, lower, upper):  # noqa: ANN001, ANN202
+            self.rows.append((name, expr.shape[0], lower, upper))
+
+    for cyclic, points in ((True, 6), (False, 7)):
+        traj = Traj()
+        ShankClearance(model, D, cyclic_end=cyclic).impose(traj)
+        assert traj.rows == [("shank_clearance", 2 * points, 1.0, np.inf)]
+
+
+def test_no_distance_or_no_shanks_is_refused(model) -> None:
+    with pytest.raises(ValueError, match="distance > 0"):
+        ShankClearance(model, 0.0)
+    pendulum = pin.Model()
+    with pytest.raises(ValueError, match="no left_shank frame"):
+        ShankClearance(pendulum, D)
