@@ -110,6 +110,25 @@ def human55_model():
     return pin.buildModelFromUrdf(str(MODELS / "human55.urdf"))
 
 
+def imposed_rows(constraint, nq: int, points: int = 7) -> list[tuple]:  # noqa: ANN001
+    """(name, rows, lower, upper) of each block a constraint adds to a trajectory of
+    ``points`` collocation points of ``nq`` coordinates (the part of SymbolicTrajectory a
+    per-point constraint uses)."""
+    import casadi as ca
+
+    class Traj:
+        n_points = points
+        q = ca.MX.sym("q", nq, points)
+        rows: list[tuple] = []
+
+        def add_constraint(self, name, expr, *, lower, upper):  # noqa: ANN001, ANN202
+            self.rows.append((name, expr.shape[0], lower, upper))
+
+    traj = Traj()
+    constraint.impose(traj)
+    return traj.rows
+
+
 def with_gravity(skeleton, gravity):  # noqa: ANN001, ANN201
     """A copy of ``skeleton`` whose model has the gravity vector ``gravity`` (m/s^2).
 

@@ -14,7 +14,7 @@ from predyn.task.constraints.body_clearance import (
     Clearance,
     clearance_function,
 )
-from tests.conftest import human55_model
+from tests.conftest import human55_model, imposed_rows
 
 
 @pytest.fixture(scope="module")
@@ -77,23 +77,10 @@ def test_hanging_arms_are_clear_and_arms_across_the_body_are_not(model, clearanc
 
 
 def test_rows_at_every_point_but_the_last_under_a_cyclic_end(model, clearances) -> None:
-    class Traj:  # the part of SymbolicTrajectory the constraint uses
-        n_points = 7
-
-        def __init__(self) -> None:
-            import casadi as ca
-
-            self.q = ca.MX.sym("q", model.nq, self.n_points)
-            self.rows = []
-
-        def add_constraint(self, name, expr, *, lower, upper):  # noqa: ANN001, ANN202
-            self.rows.append((name, expr.shape[0], lower, upper))
-
     for cyclic, points in ((True, 6), (False, 7)):
-        traj = Traj()
-        BodyClearance(model, clearances, cyclic_end=cyclic).impose(traj)
+        rows = imposed_rows(BodyClearance(model, clearances, cyclic_end=cyclic), model.nq)
         # one row a limb point (the smooth minimum over its segments)
-        assert traj.rows == [("body_clearance", 4 * points, 1.0, np.inf)]
+        assert rows == [("body_clearance", 4 * points, 1.0, np.inf)]
 
 
 def test_a_missing_frame_or_an_empty_size_is_refused(model) -> None:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import casadi as ca
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -13,7 +12,7 @@ from predyn.task.constraints.shank_clearance import (
     ShankClearance,
     shank_clearance_function,
 )
-from tests.conftest import human55_model
+from tests.conftest import human55_model, imposed_rows
 
 D = 0.05  # m
 
@@ -75,20 +74,9 @@ def test_the_rows_are_the_smooth_minimum_of_the_sampled_distances(model) -> None
 
 
 def test_rows_at_every_point_but_the_last_under_a_cyclic_end(model) -> None:
-    class Traj:  # the part of SymbolicTrajectory the constraint uses
-        n_points = 7
-
-        def __init__(self) -> None:
-            self.q = ca.MX.sym("q", model.nq, self.n_points)
-            self.rows = []
-
-        def add_constraint(self, name, expr, *, lower, upper):  # noqa: ANN001, ANN202
-            self.rows.append((name, expr.shape[0], lower, upper))
-
     for cyclic, points in ((True, 6), (False, 7)):
-        traj = Traj()
-        ShankClearance(model, D, cyclic_end=cyclic).impose(traj)
-        assert traj.rows == [("shank_clearance", 2 * points, 1.0, np.inf)]
+        rows = imposed_rows(ShankClearance(model, D, cyclic_end=cyclic), model.nq)
+        assert rows == [("shank_clearance", 2 * points, 1.0, np.inf)]
 
 
 def test_no_distance_or_no_shanks_is_refused(model) -> None:

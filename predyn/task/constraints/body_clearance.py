@@ -33,6 +33,7 @@ image and are left out (``cyclic_end``): repeated rows are linearly dependent wh
 
 from __future__ import annotations
 
+from abc import abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -114,7 +115,30 @@ def point_clearance_function(model: pin.Model, clearances: Sequence[Clearance]) 
     return ca.Function("body_clearance_points", [q], [ca.vertcat(*rows)], ["q"], ["c"])
 
 
-class BodyClearance(Constraint):
+class ClearanceRows(Constraint):
+    """Rows c(q) >= 1 at every collocation point of a function of q that the subclass builds
+    (:attr:`function`): what the clearance constraints share. Under a cyclic end the last
+    point's rows are left out (the first point's image)."""
+
+    cyclic_end: bool = False
+
+    @property
+    @abstractmethod
+    def function(self) -> ca.Function:
+        """``Function(q) -> c``: the rows of one collocation point (>= 1: clear)."""
+
+    def impose(self, traj: SymbolicTrajectory) -> None:
+        M = traj.n_points - 1 if self.cyclic_end else traj.n_points
+        values = self.function.map(M)(traj.q[:, :M])
+        traj.add_constraint(self.name, ca.vec(values), lower=1.0, upper=np.inf)
+
+    def values(self, q: np.ndarray) -> np.ndarray:
+        """(rows, samples) row values of a motion q (nq x samples): >= 1 is clear."""
+        q = np.asarray(q, float)
+        return np.asarray(self.function.map(q.shape[1])(q))
+
+
+class BodyClearance(ClearanceRows):
     """Limb points outside body segments at every collocation point (module docstring).
 
     Args:
@@ -141,13 +165,3 @@ class BodyClearance(Constraint):
         """The rows as a function of q (built on first use: a walk that only measures the
         clearance needs it once, in its summary)."""
         return point_clearance_function(self.model, self.clearances)
-
-    def impose(self, traj: SymbolicTrajectory) -> None:
-        M = traj.n_points - 1 if self.cyclic_end else traj.n_points
-        values = self.function.map(M)(traj.q[:, :M])
-        traj.add_constraint(self.name, ca.vec(values), lower=1.0, upper=np.inf)
-
-    def values(self, q: np.ndarray) -> np.ndarray:
-        """(points, samples) row values of a motion q (nq x samples): >= 1 is clear."""
-        q = np.asarray(q, float)
-        return np.asarray(self.function.map(q.shape[1])(q))

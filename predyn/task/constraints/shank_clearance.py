@@ -40,13 +40,10 @@ import casadi as ca
 import numpy as np
 
 from predyn.dynamics.kinematics import frame_placement
-from predyn.task.constraints.base import Constraint
-from predyn.task.constraints.body_clearance import smooth_min
+from predyn.task.constraints.body_clearance import ClearanceRows, smooth_min
 
 if TYPE_CHECKING:
     import pinocchio as pin
-
-    from predyn.transcription.base import SymbolicTrajectory
 
 #: points sampled along each shank, knee to ankle (module docstring)
 SHANK_SAMPLES = 9
@@ -76,7 +73,7 @@ def shank_clearance_function(model: pin.Model, distance: float,
     return ca.Function("shank_clearance", [q], [ca.vertcat(*rows)], ["q"], ["c"])
 
 
-class ShankClearance(Constraint):
+class ShankClearance(ClearanceRows):
     """The shanks' axes at least ``distance`` m apart at every collocation point (module
     docstring).
 
@@ -104,13 +101,3 @@ class ShankClearance(Constraint):
     @cached_property
     def function(self) -> ca.Function:
         return shank_clearance_function(self.model, self.distance)
-
-    def impose(self, traj: SymbolicTrajectory) -> None:
-        M = traj.n_points - 1 if self.cyclic_end else traj.n_points
-        values = self.function.map(M)(traj.q[:, :M])
-        traj.add_constraint(self.name, ca.vec(values), lower=1.0, upper=np.inf)
-
-    def values(self, q: np.ndarray) -> np.ndarray:
-        """(2, samples) row values of a motion q (nq x samples): >= 1 is clear."""
-        q = np.asarray(q, float)
-        return np.asarray(self.function.map(q.shape[1])(q))
