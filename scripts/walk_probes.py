@@ -941,23 +941,6 @@ def feet_between_nodes(folder: Path) -> dict[str, object]:
                               "dof": step.dof_names[k]}}
 
 
-def segment_distance(a1: np.ndarray, b1: np.ndarray, a2: np.ndarray,
-                     b2: np.ndarray) -> tuple[float, float, float]:
-    """Least distance (m) between the segments a1-b1 and a2-b2 (3-vectors, m), and where:
-    the fractions s, t in [0, 1] from a1 and from a2 of the closest points (the clamped
-    closest-point solution of the two lines; Ericson, Real-Time Collision Detection, 5.1.9)."""
-    d1, d2, r = b1 - a1, b2 - a2, a1 - a2
-    a, e, f = float(d1 @ d1), float(d2 @ d2), float(d2 @ r)
-    c, b = float(d1 @ r), float(d1 @ d2)
-    den = a * e - b * b
-    s = float(np.clip((b * f - c * e) / den, 0.0, 1.0)) if den > 1e-12 * a * e else 0.0
-    t = (b * s + f) / e
-    if t < 0.0 or t > 1.0:
-        t = float(np.clip(t, 0.0, 1.0))
-        s = float(np.clip((t * b - c) / a, 0.0, 1.0))
-    return float(np.linalg.norm(a1 + s * d1 - (a2 + t * d2))), s, t
-
-
 def leg_distance(folder: Path, samples: int = BETWEEN_NODES_SAMPLES) -> dict[str, object]:
     """From a walk folder alone: how close the legs come to each other over the step, at
     ``samples`` instants (between nodes too). The shank as the segment from the knee joint
@@ -967,18 +950,17 @@ def leg_distance(folder: Path, samples: int = BETWEEN_NODES_SAMPLES) -> dict[str
     distances. Distances between axes: a body's surfaces meet at the sum of its two radii."""
     from predyn.dynamics import frame_placement
     from predyn.skeleton import Skeleton
+    from predyn.task.constraints.shank_clearance import ankle_frame, shank_distances
 
     step = Solution.load(folder)
     model = Skeleton.from_urdf(step.model_path, root=step.root, visuals=False).model
-    ankle = "rearfoot" if model.existFrame("left_rearfoot") else "foot"
+    ankle = ankle_frame(model, "left").split("_", 1)[1]
     t = np.linspace(0.0, step.final_time, samples)
     q = step.sample(t)["q"]
     at = {f"{side}_{part}": np.asarray(frame_placement(model, f"{side}_{part}")
                                        .map(samples)(q)[0])
           for side in ("left", "right") for part in ("shank", ankle)}
-    shanks = [segment_distance(at["left_shank"][:, k], at[f"left_{ankle}"][:, k],
-                               at["right_shank"][:, k], at[f"right_{ankle}"][:, k])
-              for k in range(samples)]
+    shanks = shank_distances(model, q)
     k = int(np.argmin([d for d, _, _ in shanks]))
     knees = np.linalg.norm(at["left_shank"] - at["right_shank"], axis=0)
     ankles = np.linalg.norm(at[f"left_{ankle}"] - at[f"right_{ankle}"], axis=0)

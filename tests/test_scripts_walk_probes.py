@@ -258,30 +258,6 @@ def test_a_walk_studies_row_is_a_folder_the_probes_read(tmp_path: Path) -> None:
     assert Path(str(pred.config.model)).is_absolute()
 
 
-def test_segment_distance_is_the_least_distance_between_two_segments() -> None:
-    """segment_distance: crossed, parallel and end-to-end segments by hand, and random
-    pairs against a dense sampling of both segments."""
-    dist = _walk_probes().segment_distance
-    o = np.zeros(3)
-    d, s, t = dist(np.array([-1.0, 0, 0]), np.array([1.0, 0, 0]),
-                   np.array([0, -1.0, 0.3]), np.array([0, 1.0, 0.3]))
-    assert (d, s, t) == pytest.approx((0.3, 0.5, 0.5))
-    d, _, _ = dist(o, np.array([0, 0, 1.0]), np.array([0.2, 0, 0.5]), np.array([0.2, 0, 2.0]))
-    assert d == pytest.approx(0.2)
-    d, s, t = dist(o, np.array([1.0, 0, 0]), np.array([3.0, 0, 0]), np.array([2.0, 0, 0]))
-    assert (d, s, t) == pytest.approx((1.0, 1.0, 1.0))
-    rng = np.random.default_rng(3)
-    grid = np.linspace(0.0, 1.0, 801)
-    for _ in range(20):
-        a1, b1, a2, b2 = rng.normal(size=(4, 3))
-        d, s, t = dist(a1, b1, a2, b2)
-        p = a1 + grid[:, None] * (b1 - a1)
-        r = a2 + grid[:, None] * (b2 - a2)
-        brute = np.linalg.norm(p[:, None] - r[None], axis=2).min()
-        assert brute - 1e-4 <= d <= brute + 1e-12
-        assert np.linalg.norm(a1 + s * (b1 - a1) - a2 - t * (b2 - a2)) == pytest.approx(d)
-
-
 def test_leg_distance_of_a_sagittal_walk_is_its_hip_width(tmp_path: Path) -> None:
     """leg-distance on the sagittal model, whose legs move in two parallel planes: the
     shanks never come closer than the planes' distance and reach it where the swing shank

@@ -10,7 +10,9 @@ from predyn.task.constraints.body_clearance import SMOOTH_MIN_SHARPNESS
 from predyn.task.constraints.shank_clearance import (
     SHANK_SAMPLES,
     ShankClearance,
+    segment_distance,
     shank_clearance_function,
+    shank_distances,
 )
 from tests.conftest import human55_model, imposed_rows
 
@@ -83,5 +85,40 @@ def test_no_distance_or_no_shanks_is_refused(model) -> None:
     with pytest.raises(ValueError, match="distance > 0"):
         ShankClearance(model, 0.0)
     pendulum = pin.Model()
-    with pytest.raises(ValueError, match="no left_shank frame"):
+    with pytest.raises(ValueError, match="lacks a left_shank, right_shank or ankle frame"):
         ShankClearance(pendulum, D)
+
+
+def test_segment_distance_is_the_least_distance_between_two_segments() -> None:
+    """segment_distance: crossed, parallel and end-to-end segments by hand, and random
+    pairs against a dense sampling of both segments."""
+    dist = segment_distance
+    o = np.zeros(3)
+    d, s, t = dist(np.array([-1.0, 0, 0]), np.array([1.0, 0, 0]),
+                   np.array([0, -1.0, 0.3]), np.array([0, 1.0, 0.3]))
+    assert (d, s, t) == pytest.approx((0.3, 0.5, 0.5))
+    d, _, _ = dist(o, np.array([0, 0, 1.0]), np.array([0.2, 0, 0.5]), np.array([0.2, 0, 2.0]))
+    assert d == pytest.approx(0.2)
+    d, s, t = dist(o, np.array([1.0, 0, 0]), np.array([3.0, 0, 0]), np.array([2.0, 0, 0]))
+    assert (d, s, t) == pytest.approx((1.0, 1.0, 1.0))
+    rng = np.random.default_rng(3)
+    grid = np.linspace(0.0, 1.0, 801)
+    for _ in range(20):
+        a1, b1, a2, b2 = rng.normal(size=(4, 3))
+        d, s, t = dist(a1, b1, a2, b2)
+        p = a1 + grid[:, None] * (b1 - a1)
+        r = a2 + grid[:, None] * (b2 - a2)
+        brute = np.linalg.norm(p[:, None] - r[None], axis=2).min()
+        assert brute - 1e-4 <= d <= brute + 1e-12
+        assert np.linalg.norm(a1 + s * (b1 - a1) - a2 - t * (b2 - a2)) == pytest.approx(d)
+
+
+def test_shank_distances_see_a_crossing_between_the_sampled_points(model) -> None:
+    """shank_distances: standing, the shanks' axes are the hip width apart; a leg adducted
+    until its shank crosses the other's has them meet (0 m, where the sampled points of the
+    rows stay some mm apart)."""
+    q = np.stack([np.zeros(model.nq), _pose(model, left_hip_adduction=0.3 * 180 / np.pi)], 1)
+    (stand, _, _), (crossed, s, t) = shank_distances(model, q)
+    assert stand == pytest.approx(_sampled_distances(model, q[:, 0]).min())
+    assert crossed < 1e-9 and 0.0 < s < 1.0 and 0.0 < t < 1.0
+    assert _sampled_distances(model, q[:, 1]).min() > crossed

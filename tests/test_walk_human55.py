@@ -498,6 +498,9 @@ def test_shipped_config_converges(tmp_path: Path) -> None:
     # arm_clearance: true keeps elbows and wrists out of the trunk (the smooth minimum at
     # the collocation points; the summary samples a finer grid)
     assert s["arm_clearance_min"] >= 0.95
+    # the legs do not pass through each other without the shank rows either: the shanks'
+    # axes stay 5.9 cm apart on the fine grid (walk_fast's met before it declared them)
+    assert s["shank_distance_min_m"] >= 0.05
     # the arms hang and swing in antiphase with the legs since they are priced as actuators
     # (shoulder arc 38 deg, abduction <= 11, elbow <= 15; held behind the back before: 8 deg)
     assert f["shoulder_abduction_max"] <= 25.0 and f["elbow_flexion_max"] <= 60.0

@@ -48,6 +48,15 @@ def test_the_report_says_when_an_arm_is_inside_the_trunk() -> None:
     assert "through the trunk" in said and "0.02 < 1" in said and "arm_clearance: true" in said
 
 
+def test_the_report_says_when_the_legs_pass_through_each_other() -> None:
+    from predyn.tasks.walk.run import legs_warning
+
+    assert legs_warning(None) == "" and legs_warning(0.059) == "" and legs_warning(0.02) == ""
+    said = legs_warning(0.0001)
+    assert "legs pass through each other" in said and "0.000 m apart" in said
+    assert "contact.min_shank_distance" in said
+
+
 def test_the_report_counts_the_iterations_of_every_solve_of_a_run() -> None:
     """A cold walk runs the sagittal stage, the held arms and the walk: the report's count
     is their sum, each stage named, a stage that did not converge said so."""

@@ -39,7 +39,7 @@ from typing import TYPE_CHECKING
 import casadi as ca
 import numpy as np
 
-from predyn.dynamics.kinematics import frame_placement
+from predyn.dynamics.kinematics import frame_placement, frame_positions
 from predyn.task.constraints.body_clearance import ClearanceRows, smooth_min
 
 if TYPE_CHECKING:
@@ -53,6 +53,41 @@ def ankle_frame(model: pin.Model, side: str) -> str:
     """The frame at the ankle joint of ``side`` (``left``/``right``): the two-segment foot's
     rearfoot, else the one-segment foot."""
     return f"{side}_rearfoot" if model.existFrame(f"{side}_rearfoot") else f"{side}_foot"
+
+
+def has_shanks(model: pin.Model) -> bool:
+    """Whether the model has both knees' ``*_shank`` frames and both ankles' frames."""
+    return all(model.existFrame(f"{side}_shank") and model.existFrame(ankle_frame(model, side))
+               for side in ("left", "right"))
+
+
+def segment_distance(a1: np.ndarray, b1: np.ndarray, a2: np.ndarray,
+                     b2: np.ndarray) -> tuple[float, float, float]:
+    """Least distance (m) between the segments a1-b1 and a2-b2 (3-vectors, m), and where:
+    the fractions s, t in [0, 1] from a1 and from a2 of the closest points (the clamped
+    closest-point solution of the two lines; Ericson, Real-Time Collision Detection, 5.1.9)."""
+    d1, d2, r = b1 - a1, b2 - a2, a1 - a2
+    a, e, f = float(d1 @ d1), float(d2 @ d2), float(d2 @ r)
+    c, b = float(d1 @ r), float(d1 @ d2)
+    den = a * e - b * b
+    s = float(np.clip((b * f - c * e) / den, 0.0, 1.0)) if den > 1e-12 * a * e else 0.0
+    t = (b * s + f) / e
+    if t < 0.0 or t > 1.0:
+        t = float(np.clip(t, 0.0, 1.0))
+        s = float(np.clip((t * b - c) / a, 0.0, 1.0))
+    return float(np.linalg.norm(a1 + s * d1 - (a2 + t * d2))), s, t
+
+
+def shank_distances(model: pin.Model, q: np.ndarray) -> list[tuple[float, float, float]]:
+    """Per column of ``q`` (nq x samples): the least distance (m) between the two shanks'
+    axes, knee joint to ankle joint, and the fractions from the left and the right knee
+    where it falls (:func:`segment_distance`)."""
+    frames = [f"{side}_{part}" for side in ("left", "right")
+              for part in ("shank", ankle_frame(model, side).split("_", 1)[1])]
+    q = np.asarray(q, float)
+    # (the mapped output holds each sample's 3 x 4 block side by side)
+    x = np.asarray(frame_positions(model, frames).map(q.shape[1])(q)).reshape(3, q.shape[1], 4)
+    return [segment_distance(*(x[:, k, i] for i in range(4))) for k in range(q.shape[1])]
 
 
 def shank_clearance_function(model: pin.Model, distance: float,
@@ -89,11 +124,9 @@ class ShankClearance(ClearanceRows):
     def __init__(self, model: pin.Model, distance: float, cyclic_end: bool = False):
         if not distance > 0:
             raise ValueError(f"ShankClearance: expected a distance > 0 m, got {distance}")
-        for side in ("left", "right"):
-            if not (model.existFrame(f"{side}_shank")
-                    and model.existFrame(ankle_frame(model, side))):
-                raise ValueError(f"ShankClearance: the model has no {side}_shank frame or "
-                                 f"no {side} ankle frame ({side}_rearfoot or {side}_foot)")
+        if not has_shanks(model):
+            raise ValueError("ShankClearance: the model lacks a left_shank, right_shank or "
+                             "ankle frame (*_rearfoot or *_foot)")
         self.model = model
         self.distance = float(distance)
         self.cyclic_end = bool(cyclic_end)

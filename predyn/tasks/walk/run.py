@@ -1093,7 +1093,8 @@ def report(solution: Solution) -> str:
             f"{grf.get('push_off_peak', float('nan')):.2f} BW, valley "
             f"{grf.get('valley', float('nan')):.2f} BW; "
             f"EOM residual {s.get('dynamics_residual', float('nan')):.1e} N m"
-            + arm_warning(s.get("arm_clearance_min")))
+            + arm_warning(s.get("arm_clearance_min"))
+            + legs_warning(s.get("shank_distance_min_m")))
 
 
 #: ``arm_clearance_min`` below which the report says an arm is inside the trunk (the rows
@@ -1107,6 +1108,21 @@ def arm_warning(clearance: float | None) -> str:
         return ""
     return (f"; an arm passes through the trunk (arm_clearance_min {clearance:.2f} < 1; "
             "arm_clearance: true keeps the arms out)")
+
+
+#: ``shank_distance_min_m`` (m) below which the report says the legs pass through each
+#: other: the shanks' axes that close put one inside the other whatever their radii (the
+#: drawn shank is 4.9 cm in radius); rows at 5 cm (contact.min_shank_distance) dip to ~3.8
+#: cm between collocation points on walk_fast
+LEGS_CROSS = 0.02
+
+
+def legs_warning(distance: float | None) -> str:
+    """The report's words on the shanks' least distance ('' when apart or unknown)."""
+    if distance is None or distance >= LEGS_CROSS:
+        return ""
+    return (f"; the legs pass through each other (the shanks' axes {distance:.3f} m apart; "
+            "contact.min_shank_distance keeps them apart)")
 
 
 def interpolate_controls(sol: Solution, times: np.ndarray, name: str) -> np.ndarray:
