@@ -1102,12 +1102,15 @@ def report(solution: Solution) -> str:
 ARM_INSIDE = 0.95
 
 
+def below_warning(value: float | None, least: float, words: str) -> str:
+    """``"; " + words.format(value)`` when ``value`` is known and below ``least``, else ''."""
+    return "" if value is None or value >= least else "; " + words.format(value)
+
+
 def arm_warning(clearance: float | None) -> str:
     """The report's words on the arms' clearance from the trunk ('' when clear or unknown)."""
-    if clearance is None or clearance >= ARM_INSIDE:
-        return ""
-    return (f"; an arm passes through the trunk (arm_clearance_min {clearance:.2f} < 1; "
-            "arm_clearance: true keeps the arms out)")
+    return below_warning(clearance, ARM_INSIDE, "an arm passes through the trunk "
+                         "(arm_clearance_min {:.2f} < 1; arm_clearance: true keeps the arms out)")
 
 
 #: ``shank_distance_min_m`` (m) below which the report says the legs pass through each
@@ -1119,10 +1122,8 @@ LEGS_CROSS = 0.02
 
 def legs_warning(distance: float | None) -> str:
     """The report's words on the shanks' least distance ('' when apart or unknown)."""
-    if distance is None or distance >= LEGS_CROSS:
-        return ""
-    return (f"; the legs pass through each other (the shanks' axes {distance:.3f} m apart; "
-            "contact.min_shank_distance keeps them apart)")
+    return below_warning(distance, LEGS_CROSS, "the legs pass through each other (the shanks' "
+                         "axes {:.3f} m apart; contact.min_shank_distance keeps them apart)")
 
 
 def interpolate_controls(sol: Solution, times: np.ndarray, name: str) -> np.ndarray:
