@@ -121,17 +121,23 @@ HELD = {"arms-down": ARMS_DOWN, "arms-hanging": ARMS_HANGING, "pelvis-held": PEL
 @dataclass(frozen=True)
 class ConfigFile:
     """An entry's config file as this build solves it: with the build's iteration limit
-    (``--max-iterations``; None: the config's own) in every solve."""
+    (``--max-iterations``) and IPOPT tolerance (``--tolerance``) in every solve (None: the
+    config's own)."""
 
     path: Path
     max_iterations: int | None = None
+    tolerance: float | None = None
 
     def data(self) -> dict:
-        """The file's mapping, with the build's iteration limit."""
+        """The file's mapping, with the build's iteration limit and tolerance."""
         data = read_yaml(self.path)
+        solver = dict(data.get("solver") or {})
         if self.max_iterations is not None:
-            data["solver"] = {**(data.get("solver") or {}),
-                              "max_iterations": self.max_iterations}
+            solver["max_iterations"] = self.max_iterations
+        if self.tolerance is not None:
+            solver["tolerance"] = self.tolerance
+        if solver:
+            data["solver"] = solver
         return data
 
     def config(self, data: dict | None = None) -> BaseModel:
@@ -260,14 +266,20 @@ def main(argv: list[str] | None = None) -> int:
                     help="only re-solve each current entry warm from itself (multipliers)")
     ap.add_argument("--max-iterations", type=int, metavar="N",
                     help="IPOPT's iteration limit of every solve (default: the configs')")
+    ap.add_argument("--tolerance", type=float, metavar="TOL",
+                    help="IPOPT's tolerance of every solve (default: the configs'; the "
+                         "shipped entries are polished at 1e-7: a walk that stops at the "
+                         "configs' 1e-4 lies 3-6 %% above the optimum found from it)")
     args = ap.parse_args(argv)
     if args.max_iterations is not None and args.max_iterations < 1:
         ap.error(f"--max-iterations: expected a whole number >= 1, got {args.max_iterations}")
+    if args.tolerance is not None and not 0.0 < args.tolerance < 1.0:
+        ap.error(f"--tolerance: expected a number in (0, 1), got {args.tolerance}")
     if args.starts and not set(args.starts.split(",")) <= set(STARTS):
         ap.error(f"--starts: expected names from {list(STARTS)}, got {args.starts!r}")
     rows = []
     for name, (path, starts) in GAITS.items():
-        config = ConfigFile(path, args.max_iterations)
+        config = ConfigFile(path, args.max_iterations, args.tolerance)
         if args.only and name != args.only:
             continue
         dest = LIBRARY / name

@@ -1,4 +1,5 @@
-"""scripts/build_gait_library.py: the build's iteration limit reaches every solve's config."""
+"""scripts/build_gait_library.py: the build's iteration limit and tolerance reach every solve's
+config."""
 
 from __future__ import annotations
 
@@ -31,3 +32,24 @@ def test_a_limit_below_one_is_a_usage_error(capsys: pytest.CaptureFixture[str]) 
         build.main(["--max-iterations", "0"])
     assert exit_info.value.code == 2
     assert "--max-iterations: expected a whole number >= 1, got 0" in capsys.readouterr().err
+
+
+def test_tolerance_sets_every_solve_s_tolerance_and_only_that(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """--tolerance (the shipped entries' polish at 1e-7) reaches the solver section alone,
+    with the iteration limit beside it; outside (0, 1) it is a usage error."""
+    build = load_script("build_gait_library")
+    config = ROOT / "configs" / "walk.yaml"
+    plain = build.ConfigFile(config).data()
+    tight = build.ConfigFile(config, max_iterations=250, tolerance=1e-7).data()
+    assert tight["solver"]["tolerance"] == 1e-7 and tight["solver"]["max_iterations"] == 250
+    assert plain["solver"]["tolerance"] == 1e-4  # the config's own
+    assert {k: v for k, v in tight["solver"].items()
+            if k not in ("tolerance", "max_iterations")} == {
+        k: v for k, v in plain["solver"].items() if k not in ("tolerance", "max_iterations")}
+    assert {k: v for k, v in tight.items() if k != "solver"} == {
+        k: v for k, v in plain.items() if k != "solver"}
+    with pytest.raises(SystemExit) as exit_info:
+        build.main(["--tolerance", "0"])
+    assert exit_info.value.code == 2
+    assert "--tolerance: expected a number in (0, 1), got 0.0" in capsys.readouterr().err
