@@ -12,15 +12,19 @@ of the least distance :math:`d` (m), are kept at or above 1 through their smooth
     c = m - \frac{1}{\beta} \log \sum_{i, j} e^{-\beta (c_{ij} - m)} \ge 1, \qquad
     c_{ij} = \frac{|p_i^l(q) - p_j^r(q)|^2}{d^2},
 
-in two rows, the left shank's upper and lower halves (a lower bound of the plain minimum;
-two rows rather than one so that the rows stay O(1) each and a crossing near either end has
-its own row). With :math:`n = 9` the points are ~5 cm apart along a 0.44 m shank, so a
-crossing between samples is within a few mm of the sampled distance at :math:`d` = 5 cm.
+a lower bound of the plain minimum, in two rows: the pairs of the left shank's upper and of
+its lower points (the form the shipped entries were solved with; one row would serve as
+well). With :math:`n = 9` the samples are ~5.5 cm apart along a 0.44 m shank: where two
+axes cross at a right angle the nearest samples are at most 3.9 cm apart, inside
+:math:`d` = 5 cm, and at a shallower angle the axes stay close over a longer stretch.
+Between samples, and between collocation points, the distance may dip below :math:`d`
+(walk_fast's axes: 3.8 cm between collocation points, the summary's
+``shank_distance_min_m``).
 
 Why: the walks keep every left-foot point 5 cm from every right-foot point (the contact's
 ``Separation``); nothing else of the legs. A fast walk then passes the swing shank *through*
 the stance one, 6 cm above the swing ankle, while the foot points stay 5 cm and the ankles
-11 cm apart (``python scripts/walk_probes.py leg-distance DIR``; docs/walking.md, Other
+10.6 cm apart (``python scripts/walk_probes.py leg-distance DIR``; docs/walking.md, Other
 configs). Real legs cannot; the distance is between axes (the drawn shank is 4.9 cm in
 radius), so :math:`d` = 5 cm forbids the crossing, not every touch. Like the feet's
 separation and the arms' clearance, a fact of the body, not of gait data.
