@@ -44,13 +44,16 @@ Each entry is the best solution found of its config's problem among its starts (
 
 The solve with the lowest objective is kept (all solve the same problem: the measure and the
 objective's weights do not depend on the start, ``HermiteSimpson.weight_guess``), then
-polished: solved warm from itself, so that its IPOPT multipliers belong to the NLP a walk
-started from it builds (scaled from the entry). Kept as
+polished: solved warm from itself at IPOPT's tolerance ``POLISH_TOLERANCE`` (1e-7; at the
+configs' 1e-4 a walk stops 3-6 % above an optimum a few tens of iterations away), so that it
+is that optimum and its IPOPT multipliers belong to the NLP a walk started from it builds
+(scaled from the entry). Kept as
 ``solution.npz`` + ``summary.json`` + ``multipliers.npz`` (see predyn.tasks.walk.library):
 ``--polish``: only that last step, on the current entries. ``--max-iterations N``: IPOPT's
 iteration limit of every solve of the build (the configs' own otherwise, 3000), so that a
 start that crawls (a stair warm from an entry of another measure ran past 7 min) ends as not
-converged instead of holding the build.
+converged instead of holding the build. ``--tolerance TOL``: IPOPT's tolerance of every
+solve of the build, the polish's too.
 Prints a table and ends with one JSON line.
 """
 
@@ -62,7 +65,7 @@ import shutil
 import sys
 import tempfile
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from pydantic import BaseModel
@@ -206,6 +209,10 @@ def via_stride(config: ConfigFile, start: Solution, out: Path):
 
 #: how much (relative) a polish may raise the entry's objective and still replace it
 POLISH_RISE = 1e-4
+#: IPOPT's tolerance of the polish when the build names none (``--tolerance``): at the
+#: configs' 1e-4 a walk stops 3-6 % above an optimum a few tens of iterations away, at
+#: 1e-6 and below it reaches it (docs/walking.md, Results)
+POLISH_TOLERANCE = 1e-7
 
 
 def polish(name: str, config: ConfigFile, dest: Path) -> dict[str, object]:
@@ -219,7 +226,8 @@ def polish(name: str, config: ConfigFile, dest: Path) -> dict[str, object]:
     entry = Solution.load(dest)
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "polish"
-        step = warm(config, entry, out)
+        step = warm(replace(config, tolerance=config.tolerance or POLISH_TOLERANCE), entry,
+                    out)
         row = {"name": name, "start": "polish", "converged": step.converged,
                "status": step.status, "iterations": step.iterations,
                "wall_s": round(time.perf_counter() - t0, 1), "objective": step.objective}
@@ -267,8 +275,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--max-iterations", type=int, metavar="N",
                     help="IPOPT's iteration limit of every solve (default: the configs')")
     ap.add_argument("--tolerance", type=float, metavar="TOL",
-                    help="IPOPT's tolerance of every solve (default: the configs'; the "
-                         "shipped entries are polished at 1e-7: a walk that stops at the "
+                    help="IPOPT's tolerance of every solve (default: the configs', and "
+                         "POLISH_TOLERANCE 1e-7 for the polish: a walk that stops at the "
                          "configs' 1e-4 lies 3-6 %% above the optimum found from it)")
     args = ap.parse_args(argv)
     if args.max_iterations is not None and args.max_iterations < 1:

@@ -33,6 +33,8 @@ prediction (or a figure of one), so that the docs' probe figures come from a com
                                                                # nodes, the feet's gaps, |q''|
     python scripts/walk_probes.py leg-distance DIR             # how close the shanks,
                                                                # knees and ankles come
+    python scripts/walk_probes.py vgrf-maxima DIR              # where (% of the cycle) a
+                                                               # compared walk's vGRF peaks
     python scripts/walk_probes.py at-bounds DIR                # the DOF of a walk that
                                                                # reach their NLP bounds
     python scripts/walk_probes.py heel-off [--out DIR]         # 55 DOF, the schedule's heel
@@ -948,22 +950,17 @@ def leg_distance(folder: Path, samples: int = BETWEEN_NODES_SAMPLES) -> dict[str
     ``*_foot``): the least distance between the two shanks (m), when (s) and where along
     each (the fraction from the knee), and the least knee-to-knee and ankle-to-ankle
     distances. Distances between axes: a body's surfaces meet at the sum of its two radii."""
-    from predyn.dynamics import frame_placement
     from predyn.skeleton import Skeleton
-    from predyn.task.constraints.shank_clearance import ankle_frame, shank_distances
+    from predyn.task.constraints.shank_clearance import shank_distances, shank_ends
 
     step = Solution.load(folder)
     model = Skeleton.from_urdf(step.model_path, root=step.root, visuals=False).model
-    ankle = ankle_frame(model, "left").split("_", 1)[1]
     t = np.linspace(0.0, step.final_time, samples)
-    q = step.sample(t)["q"]
-    at = {f"{side}_{part}": np.asarray(frame_placement(model, f"{side}_{part}")
-                                       .map(samples)(q)[0])
-          for side in ("left", "right") for part in ("shank", ankle)}
-    shanks = shank_distances(model, q)
+    ends = shank_ends(model, step.sample(t)["q"])  # left knee, left ankle, right knee, ...
+    shanks = shank_distances(ends)
     k = int(np.argmin([d for d, _, _ in shanks]))
-    knees = np.linalg.norm(at["left_shank"] - at["right_shank"], axis=0)
-    ankles = np.linalg.norm(at[f"left_{ankle}"] - at[f"right_{ankle}"], axis=0)
+    knees = np.linalg.norm(ends[:, 0] - ends[:, 2], axis=1)
+    ankles = np.linalg.norm(ends[:, 1] - ends[:, 3], axis=1)
     return {"shanks": {"least_distance_m": shanks[k][0], "at_s": float(t[k]),
                        "left_from_knee": shanks[k][1], "right_from_knee": shanks[k][2]},
             "joints": {"least_knee_distance_m": float(knees.min()),
@@ -997,6 +994,12 @@ def vgrf_maxima_at(folder: Path) -> list[int]:
     pct, bw = np.asarray(curve["pct"]), np.asarray(curve["predicted"])
     p, v = window(pct, bw, 0.0, stance_end(pct, bw))
     return [round(float(p[i])) for i in force_peaks(v, PEAK_PROMINENCE_BW)]
+
+
+def vgrf_maxima(folder: Path) -> dict[str, object]:
+    """The vgrf-maxima probe: :func:`vgrf_maxima_at` of a walk folder and how many."""
+    at = vgrf_maxima_at(folder)
+    return {"vertical GRF maxima": {"count": len(at), "at_pct": at}}
 
 
 def with_vgrf_maxima(out: Path, key: str, values: tuple[float, ...],
@@ -1044,7 +1047,7 @@ FOLDER_PROBES = {"free-moment": (1, free_moment), "yaw-momentum": (1, yaw_moment
                  "arms-down-from": (1, arms_down_from), "at-bounds": (1, at_bounds),
                  "girdle-load": (1, girdle_load), "yaw-chain": (1, yaw_chain),
                  "feet-between-nodes": (1, feet_between_nodes),
-                 "leg-distance": (1, leg_distance),
+                 "leg-distance": (1, leg_distance), "vgrf-maxima": (1, vgrf_maxima),
                  "arm-clearance": (1, arm_clearance)}
 #: folder probes that solve from their folder, writing under --out too
 SOLVE_FROM_FOLDER = ("power-from", "arms-down-from")
@@ -1056,7 +1059,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("folders", nargs="*", type=Path,
                     help="walk result folders: one for free-moment, yaw-momentum, "
                          "ground-yaw, yaw-chain, at-bounds, girdle-load, arm-clearance, "
-                         "feet-between-nodes, leg-distance, "
+                         "feet-between-nodes, leg-distance, vgrf-maxima, "
                          "power-from and arms-down-from (the start), two for effort-split")
     ap.add_argument("--out", type=Path, default=Path("out/walk_probes"))
     args = ap.parse_args(argv)

@@ -53,3 +53,27 @@ def test_tolerance_sets_every_solve_s_tolerance_and_only_that(
         build.main(["--tolerance", "0"])
     assert exit_info.value.code == 2
     assert "--tolerance: expected a number in (0, 1), got 0.0" in capsys.readouterr().err
+
+
+def test_the_polish_solves_at_the_polish_tolerance_unless_the_build_names_one(
+        monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    """The polish re-solves the entry at POLISH_TOLERANCE (1e-7) when the build names no
+    --tolerance, at the build's when it does; the rest of the config as the build's."""
+    build = load_script("build_gait_library")
+    seen = []
+
+    class Stop(Exception):
+        pass
+
+    def warm(config, start, out, **kwargs):  # noqa: ANN001, ANN202
+        seen.append(config)
+        raise Stop
+
+    monkeypatch.setattr(build, "warm", warm)
+    monkeypatch.setattr(build.Solution, "load", staticmethod(lambda folder: None))
+    config = ROOT / "configs" / "walk.yaml"
+    for given, used in ((None, build.POLISH_TOLERANCE), (1e-6, 1e-6)):
+        with pytest.raises(Stop):
+            build.polish("x", build.ConfigFile(config, 250, given), tmp_path)
+        assert seen[-1].data()["solver"]["tolerance"] == used
+        assert seen[-1].max_iterations == 250

@@ -278,3 +278,17 @@ def test_leg_distance_of_a_sagittal_walk_is_its_hip_width(tmp_path: Path) -> Non
     assert 0.0 < rows["shanks"]["at_s"] < step.final_time
     assert rows["joints"]["least_knee_distance_m"] >= width - 1e-9
     assert rows["joints"]["least_ankle_distance_m"] >= width - 1e-9
+
+
+def test_vgrf_maxima_reads_a_compared_folder(tmp_path: Path) -> None:
+    """vgrf-maxima: the stance maxima of the validation.json curve, where they are (a
+    synthetic double hump at 15 and 45 % of the cycle, stance ending at 60 %)."""
+    import json
+
+    pct = np.arange(0.0, 100.5, 1.0)
+    bw = np.where(pct <= 60.0, 1.1 * np.exp(-((pct - 15) / 7) ** 2)
+                  + 1.1 * np.exp(-((pct - 45) / 7) ** 2) + 0.3 * np.sin(np.pi * pct / 60), 0.0)
+    (tmp_path / "validation.json").write_text(json.dumps(
+        {"curves": {"vgrf_bw": {"pct": pct.tolist(), "predicted": bw.tolist()}}}))
+    rows = _walk_probes().vgrf_maxima(tmp_path)
+    assert rows == {"vertical GRF maxima": {"count": 2, "at_pct": [15, 45]}}

@@ -13,6 +13,7 @@ from predyn.task.constraints.shank_clearance import (
     segment_distance,
     shank_clearance_function,
     shank_distances,
+    shank_ends,
 )
 from tests.conftest import human55_model, imposed_rows
 
@@ -118,7 +119,7 @@ def test_shank_distances_see_a_crossing_between_the_sampled_points(model) -> Non
     until its shank crosses the other's has them meet (0 m, where the sampled points of the
     rows stay some mm apart)."""
     q = np.stack([np.zeros(model.nq), _pose(model, left_hip_adduction=0.3 * 180 / np.pi)], 1)
-    (stand, _, _), (crossed, s, t) = shank_distances(model, q)
+    (stand, _, _), (crossed, s, t) = shank_distances(shank_ends(model, q))
     assert stand == pytest.approx(_sampled_distances(model, q[:, 0]).min())
     assert crossed < 1e-9 and 0.0 < s < 1.0 and 0.0 < t < 1.0
     assert _sampled_distances(model, q[:, 1]).min() > crossed

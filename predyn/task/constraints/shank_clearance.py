@@ -43,7 +43,7 @@ from typing import TYPE_CHECKING
 import casadi as ca
 import numpy as np
 
-from predyn.dynamics.kinematics import frame_placement, frame_positions
+from predyn.dynamics.kinematics import frame_positions
 from predyn.task.constraints.body_clearance import ClearanceRows, smooth_min
 
 if TYPE_CHECKING:
@@ -59,10 +59,14 @@ def ankle_frame(model: pin.Model, side: str) -> str:
     return f"{side}_rearfoot" if model.existFrame(f"{side}_rearfoot") else f"{side}_foot"
 
 
+def shank_frames(model: pin.Model) -> list[str]:
+    """The frames at the shanks' ends: left knee, left ankle, right knee, right ankle."""
+    return [f for side in ("left", "right") for f in (f"{side}_shank", ankle_frame(model, side))]
+
+
 def has_shanks(model: pin.Model) -> bool:
     """Whether the model has both knees' ``*_shank`` frames and both ankles' frames."""
-    return all(model.existFrame(f"{side}_shank") and model.existFrame(ankle_frame(model, side))
-               for side in ("left", "right"))
+    return all(model.existFrame(f) for f in shank_frames(model))
 
 
 def segment_distance(a1: np.ndarray, b1: np.ndarray, a2: np.ndarray,
@@ -82,16 +86,26 @@ def segment_distance(a1: np.ndarray, b1: np.ndarray, a2: np.ndarray,
     return float(np.linalg.norm(a1 + s * d1 - (a2 + t * d2))), s, t
 
 
-def shank_distances(model: pin.Model, q: np.ndarray) -> list[tuple[float, float, float]]:
-    """Per column of ``q`` (nq x samples): the least distance (m) between the two shanks'
+def shank_ends(model: pin.Model, q: np.ndarray) -> np.ndarray:
+    """(samples, 4, 3) world positions (m) of :func:`shank_frames` at each column of ``q``
+    (nq x samples): a measurement, so Pinocchio's forward kinematics, not a CasADi graph."""
+    import pinocchio as pin
+
+    q = np.asarray(q, float)
+    data = model.createData()
+    ids = [model.getFrameId(f) for f in shank_frames(model)]
+    ends = np.empty((q.shape[1], len(ids), 3))
+    for k in range(q.shape[1]):
+        pin.framesForwardKinematics(model, data, q[:, k])
+        ends[k] = [data.oMf[i].translation for i in ids]
+    return ends
+
+
+def shank_distances(ends: np.ndarray) -> list[tuple[float, float, float]]:
+    """Per sample of :func:`shank_ends`: the least distance (m) between the two shanks'
     axes, knee joint to ankle joint, and the fractions from the left and the right knee
     where it falls (:func:`segment_distance`)."""
-    frames = [f"{side}_{part}" for side in ("left", "right")
-              for part in ("shank", ankle_frame(model, side).split("_", 1)[1])]
-    q = np.asarray(q, float)
-    # (the mapped output holds each sample's 3 x 4 block side by side)
-    x = np.asarray(frame_positions(model, frames).map(q.shape[1])(q)).reshape(3, q.shape[1], 4)
-    return [segment_distance(*(x[:, k, i] for i in range(4))) for k in range(q.shape[1])]
+    return [segment_distance(*e) for e in ends]
 
 
 def shank_clearance_function(model: pin.Model, distance: float,
@@ -100,11 +114,9 @@ def shank_clearance_function(model: pin.Model, distance: float,
     module docstring)."""
     q = ca.SX.sym("q", model.nq)
     s = np.linspace(0.0, 1.0, samples)
-    points = {}
-    for side in ("left", "right"):
-        knee = frame_placement(model, f"{side}_shank")(q)[0]
-        ankle = frame_placement(model, ankle_frame(model, side))(q)[0]
-        points[side] = [knee + f * (ankle - knee) for f in s]
+    x = frame_positions(model, shank_frames(model))(q)  # 3 x 4: one pass over the tree
+    points = {side: [x[:, 2 * j] + f * (x[:, 2 * j + 1] - x[:, 2 * j]) for f in s]
+              for j, side in enumerate(("left", "right"))}
     half = samples // 2
     rows = [smooth_min(ca.vertcat(*[ca.sumsqr(pl - pr) / distance**2 for pl in part
                                     for pr in points["right"]]))

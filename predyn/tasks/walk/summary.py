@@ -16,7 +16,7 @@ import numpy as np
 from predyn.grf import CONTACT_THRESHOLD_BW, force_peaks
 from predyn.solution import Solution
 from predyn.solution.units import column
-from predyn.task.constraints.shank_clearance import has_shanks, shank_distances
+from predyn.task.constraints.shank_clearance import has_shanks, shank_distances, shank_ends
 from predyn.task.contact import Ground, Stairs
 from predyn.tasks.walk.guess import SIDES
 
@@ -237,8 +237,8 @@ def summarize(pred: WalkPrediction, step: Solution, cycle: Solution, wall_time: 
     if has_shanks(sk.model) and all(contact.lateral_free):
         # the shanks' axes on the fine grid, kept apart or not (contact.min_shank_distance):
         # near 0 one leg passes through the other
-        summary["shank_distance_min_m"] = min(d for d, _, _ in shank_distances(sk.model,
-                                                                               s["q"]))
+        summary["shank_distance_min_m"] = min(
+            d for d, _, _ in shank_distances(shank_ends(sk.model, s["q"])))
     if pred.config.name:
         summary["name"] = pred.config.name
     return summary
